@@ -1,4 +1,6 @@
-"""TrajectoryComp: outputs equal the solver's, finite-difference partials are consistent."""
+"""TrajectoryComp: outputs equal the solver's, the whole Jacobian (implicit function
+theorem) agrees with finite differences of re-solves, and a vehicle short of orbit gives a
+smooth negative margin instead of a cliff."""
 
 from pathlib import Path
 
@@ -7,18 +9,19 @@ import openmdao.api as om
 import pytest
 
 from components.trajectory.component import TrajectoryComp
-from tests.conftest import assert_sensitivities_match
+from components.trajectory.implicit_derivatives import DIFFERENTIATED
 from components.trajectory.solver import TrajectorySolver
 from mdo.vehicle_file import load_vehicle
 
-EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "two_stage.toml"
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
 
-def _problem():
-    _, vehicle, mission, plan = load_vehicle(EXAMPLE)
-    problem = om.Problem()
+def _problem(example="two_stage.toml"):
+    _, vehicle, mission, plan = load_vehicle(EXAMPLES / example)
+    problem = om.Problem(reports=False)
     problem.model.add_subsystem("trajectory", TrajectoryComp(
-        num_stages=2, mission=mission, plan=plan, mach=vehicle.mach), promotes=["*"])
+        num_stages=len(vehicle.stages), mission=mission, plan=plan, mach=vehicle.mach),
+        promotes=["*"])
     problem.setup()
     for name in ("propellant_mass", "inert_mass", "thrust_vac", "isp_vac", "exit_area"):
         problem.set_val(name, [getattr(stage, name) for stage in vehicle.stages])
@@ -41,29 +44,63 @@ def test_outputs_are_the_solver_result():
                                                                     rel=1e-6)
     assert problem.get_val("max_dynamic_pressure")[0] == pytest.approx(
         result.max_dynamic_pressure, rel=1e-9)
+    assert problem.get_val("max_axial_acceleration")[0] == pytest.approx(
+        result.max_axial_acceleration * 9.80665, rel=1e-9)
 
 
-def test_partials_match_central_differences():
-    # The component's forward differences over warm-started solves against central
-    # differences with a ten times larger step, as logarithmic sensitivities. Forward
-    # differences with a relative step of 1e-5 are off by about 0.5e-5 x f''/f': 0.4 % of
-    # d last burn / d first-stage propellant here (near its stationary point, measured by
-    # a step study), so 0.5 % is the tolerance; a wrong partial is off by far more.
-    problem, *_ = _problem()
-    problem.set_val("fairing_mass", 50.0)  # away from its bound 0 for central differences
+@pytest.mark.parametrize("example", ["two_stage.toml", "three_stage_coast.toml"])
+def test_the_whole_jacobian_matches_differences_of_re_solves(example):
+    # Every differentiated output against every input: the implicit-function-theorem
+    # partials against central differences of complete re-solves (each one a converged
+    # shooting solve, to 1e-13 of the unknowns: a step of 1e-5 keeps that noise below 1e-7
+    # of the derivatives), within 1e-5 of the size of each block.
+    problem, vehicle, *_ = _problem(example)
+    # away from their bound 0 for central differences
+    problem.set_val("fairing_mass", 50.0)
+    problem.set_val("exit_area", np.maximum(problem.get_val("exit_area"), 0.05))
     problem.run_model()
-    data = problem.check_partials(out_stream=None, method="fd", form="central", step=1e-4,
-                                  step_calc="rel_avg",
-                                  includes=["trajectory"])["trajectory"]
-    for output in ("last_burn_duration", "last_stage_propellant_used", "propellant_margin",
-                   "max_dynamic_pressure"):
-        for wrt in ("propellant_mass", "inert_mass", "thrust_vac", "isp_vac", "payload_mass",
-                    "pitch_over", "cd"):
-            assert_sensitivities_match(data[output, wrt], problem.get_val(wrt),
-                                       problem.get_val(output), f"d {output} / d {wrt}",
-                                       rtol=5e-3, atol=2e-4)
+    data = problem.check_partials(out_stream=None, method="fd", form="central", step=1e-5,
+                                  step_calc="rel_avg")["trajectory"]
+    checked = set()
+    for (of, wrt), pair in data.items():
+        if of not in DIFFERENTIATED:
+            continue
+        analytic, reference = pair["J_fwd"], pair["J_fd"]
+        size = max(np.abs(reference).max(), 1e-12)
+        assert np.abs(analytic - reference).max() <= 1e-5 * size, (
+            f"d {of} / d {wrt}: {analytic.ravel()[:4]} vs {reference.ravel()[:4]}")
+        checked.add((of, wrt))
+    inputs = {"propellant_mass", "inert_mass", "thrust_vac", "isp_vac", "exit_area",
+              "payload_mass", "fairing_mass", "reference_area", "cd", "vertical_time",
+              "pitch_over"}
+    outputs = set(DIFFERENTIATED) - (set() if "coast" in example else {"coast_duration"})
+    assert checked == {(of, wrt) for of in outputs for wrt in inputs}
     # more payload needs a longer last burn
     assert data["last_burn_duration", "payload_mass"]["J_fwd"][0, 0] > 0.0
+
+
+def test_a_vehicle_short_of_propellant_has_a_smooth_negative_margin():
+    # The example vehicle with its last stage's load cut to 70-80 % of what it needs: no
+    # trajectory with that load reaches the orbit, so the burn continues past it (in the
+    # model) and the margin is the propellant missing. It must fall smoothly (no step)
+    # with the load, with the slope the partials give.
+    problem, vehicle, *_ = _problem()
+    need = problem.get_val("last_stage_propellant_used")[0]
+    loads = need * np.linspace(0.70, 0.80, 6)
+    margins, slopes = [], []
+    for load in loads:
+        problem.set_val("propellant_mass", [vehicle.stages[0].propellant_mass, load])
+        problem.run_model()
+        assert problem.get_val("feasible")[0] == 0.0
+        margins.append(problem.get_val("propellant_margin")[0])
+        slopes.append(problem.compute_totals("propellant_margin", "propellant_mass")[
+            "propellant_margin", "propellant_mass"][0, 1])
+    margins, slopes = np.array(margins), np.array(slopes)
+    assert np.all(margins < 0.0)
+    assert np.all(np.diff(margins) > 0.0)  # more propellant, less missing
+    chords = np.diff(margins) / np.diff(loads)
+    midpoint_slopes = 0.5 * (slopes[1:] + slopes[:-1])
+    np.testing.assert_allclose(chords, midpoint_slopes, rtol=1e-3)
 
 
 def test_an_infeasible_vehicle_gives_finite_outputs():

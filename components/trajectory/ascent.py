@@ -1,7 +1,9 @@
 """Atmospheric ascent: vertical rise, pitch-over and zero-angle-of-attack gravity turn.
 
-Integrated with fixed-step RK4 (one-second steps), vectorised over several
-pitch-over angles at once so that a pitch-over search costs one integration per batch.
+Integrated with fixed-step RK4, a fixed number of steps per arc (so the end state is a
+smooth function of the design: a step count that followed the duration would jump),
+vectorised over several pitch-over angles at once so that a pitch-over search costs one
+integration per batch.
 Thrust is T_vac - p_a A_e, drag 1/2 rho V^2 Cd(M) S. The vertical rise does not integrate
 gamma (V = 0 at lift-off makes gamma' singular): gamma stays 90 deg until the pitch-over
 step. Staging between gravity-turn stages drops the inert mass (and the fairing with the
@@ -16,7 +18,9 @@ from components.trajectory.air import air, air_table
 from components.trajectory.compiled import integrate_ascent
 from components.trajectory.dynamics import local_gravity, rk4, state_rates
 
-STEP = 1.0  # s, target RK4 step of the ascent (0.5 s changes the end state by < 5 cm)
+# RK4 steps of the vertical rise and of each gravity-turn burn: about 1 s steps for a
+# 16 s rise and a 160 s first-stage burn (0.5 s steps change the end state by < 5 cm)
+VERTICAL_STEPS, TURN_STEPS = 16, 160
 
 
 @dataclass
@@ -68,9 +72,9 @@ def _forces(vehicle, stage, h, speed, mass):
     return thrust, drag, q
 
 
-def _burn(vehicle, stage, m0, t0, y0, duration, vertical, compiled):
-    """Integrate one powered arc (vertical: y = (h, V); else y = (x, h, V, gamma))."""
-    steps = max(int(np.ceil(duration / STEP)), 4)
+def _burn(vehicle, stage, m0, t0, y0, duration, vertical, compiled, steps):
+    """Integrate one powered arc (vertical: y = (h, V); else y = (x, h, V, gamma)) in
+    `steps` RK4 steps."""
     flow = stage.mass_flow
     n = y0.shape[1]
     tau = np.linspace(0.0, duration, steps + 1)[:, None] * np.ones(n)
@@ -104,7 +108,7 @@ def fly_ascent(vehicle, plan, pitch_over_deg, compiled=True):
     first = vehicle.stages[0]
     m0 = vehicle.ignition_mass(0)
     t, mass, ys = _burn(vehicle, first, m0, 0.0, np.zeros((2, n)), plan.vertical_time,
-                        True, compiled)
+                        True, compiled, VERTICAL_STEPS)
     zeros = np.zeros_like(t)
     pieces = [(t, mass, zeros, ys[:, 0], ys[:, 1], np.full_like(t, np.pi / 2), first,
                "vertical rise")]
@@ -115,7 +119,8 @@ def fly_ascent(vehicle, plan, pitch_over_deg, compiled=True):
         if index > 0:
             start, mass0, remaining = pieces[-1][0][-1, 0], vehicle.ignition_mass(index), \
                 stage.burn_time
-        t, mass, ys = _burn(vehicle, stage, mass0, start, state, remaining, False, compiled)
+        t, mass, ys = _burn(vehicle, stage, mass0, start, state, remaining, False, compiled,
+                            TURN_STEPS)
         pieces.append((t, mass, ys[:, 0], ys[:, 1], ys[:, 2], ys[:, 3], stage,
                        f"gravity turn, stage {index + 1}"))
         state = ys[-1]

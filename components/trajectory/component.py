@@ -1,18 +1,19 @@
 """TrajectoryComp: the optimal ascent of the vehicle as an OpenMDAO component.
 
-Partials are finite differences (forward, relative step 1e-5) over warm-started solves:
-each perturbed vehicle starts its Newton solve from the previous solution and converges
-it to ~1e-10 of the durations, so the outputs are smooth in the inputs far below the step
-(a step of 1e-6 let that residual noise reach 0.5 % of small derivatives), and no adjoint
-of the PMP boundary-value problem has to be carried. The cost is one warm solve (about
-10 ms) per input entry.
+compute solves the ascent (`TrajectorySolver`); compute_partials differentiates the
+solution by the implicit function theorem on its shooting conditions
+(`implicit_derivatives`), so no boundary-value problem is solved per input and the
+derivatives are those of the exact solution. The last burn is free, not limited to the
+last stage's load: a vehicle short of propellant gets the burn it would need and a
+negative propellant margin, smooth in the design, with a gradient that points back to
+feasibility.
 
-A vehicle for which no trajectory to the orbit is found still gives finite outputs:
-`feasible` = 0, the last burn set to the last stage's burn time, the margin to minus the
-load, the
-insertion errors to the whole target, and the propellant used to the load less the
-reserve of the sizing loop (option `sizing_reserve`), so that loop stays where it is
-instead of growing the stage without end. An optimiser meets no NaN.
+Only a vehicle for which no trajectory exists at all (it cannot lift off, falls back,
+or its free flight has no solution) gets stand-in outputs: `feasible` = 0, the last
+burn set to the last stage's burn time, the margin to minus the load, the insertion
+errors to the whole target, the propellant used to the load less the reserve of the
+sizing loop (option `sizing_reserve`, so that loop stays where it is), and zero
+derivatives. An optimiser meets no NaN.
 """
 
 from dataclasses import replace
@@ -22,12 +23,21 @@ import openmdao.api as om
 
 from components.aerodynamics import MACH_GRID
 from components.propulsion import STANDARD_GRAVITY
+from components.trajectory.implicit_derivatives import (DIFFERENTIATED, OUTPUTS, Flight,
+                                                         evaluate, sensitivities)
 from components.trajectory.solver import TrajectorySolver
-from components.trajectory.vehicle import (FlightPlan, Mission, Stage, Vehicle,
-                                            vehicle_tables)
+from components.trajectory.vehicle import (STAGE_FIELDS, FlightPlan, Mission, Stage,
+                                           Vehicle, vehicle_tables)
 
 _PER_STAGE = (("propellant_mass", "kg", 1.0e4), ("inert_mass", "kg", 1.0e3),
               ("thrust_vac", "N", 2.0e5), ("isp_vac", "s", 300.0), ("exit_area", "m**2", 0.0))
+_UNITS = {"last_burn_duration": "s", "coast_duration": "s",
+          "last_stage_propellant_used": "kg", "propellant_margin": "kg",
+          "altitude_error": "m", "speed_error": "m/s", "flight_path_angle_error": "rad",
+          "max_dynamic_pressure": "Pa", "max_axial_acceleration": "m/s**2"}
+_START = {"last_burn_duration": 100.0, "last_stage_propellant_used": 1.0e3,
+          "max_dynamic_pressure": 3.0e4, "max_axial_acceleration": 50.0}
+_DESCRIPTIONS = {"propellant_margin": "loaded minus used"}
 
 
 class TrajectoryComp(om.ExplicitComponent):
@@ -37,9 +47,8 @@ class TrajectoryComp(om.ExplicitComponent):
         self.options.declare("num_stages", default=2, types=int, lower=2)
         self.options.declare("mission", types=Mission, desc="target orbit and launch site")
         self.options.declare("plan", types=FlightPlan, default=FlightPlan(),
-                             desc="vertical time and coast; its pitch_over is not used")
-        self.options.declare("choose_pitch_over", default=False, types=bool,
-                             desc="the solver picks the pitch-over (no pitch_over input)")
+                             desc="coast and gravity-turn stages; vertical time and "
+                                  "pitch-over are inputs")
         self.options.declare("mach", default=MACH_GRID, types=np.ndarray,
                              desc="Mach numbers of the cd input")
         self.options.declare("seed", default=0, types=int, desc="particle swarm seed")
@@ -58,79 +67,106 @@ class TrajectoryComp(om.ExplicitComponent):
         self.add_input("cd", np.full(self.options["mach"].size, 0.3),
                        desc="drag coefficient on the mach grid")
         self.add_input("vertical_time", 10.0, units="s")
-        if not self.options["choose_pitch_over"]:
-            self.add_input("pitch_over", np.radians(2.0), units="rad")
-        self.add_output("last_burn_duration", 100.0, units="s")
-        self.add_output("coast_duration", 0.0, units="s")
-        self.add_output("last_stage_propellant_used", 1.0e3, units="kg")
-        self.add_output("propellant_margin", 0.0, units="kg", desc="loaded minus used")
-        self.add_output("altitude_error", 0.0, units="m")
-        self.add_output("speed_error", 0.0, units="m/s")
-        self.add_output("flight_path_angle_error", 0.0, units="rad")
-        self.add_output("max_dynamic_pressure", 3.0e4, units="Pa")
-        self.add_output("max_axial_acceleration", 50.0, units="m/s**2")
-        self.add_output("pitch_over_used", np.radians(2.0), units="rad")
+        self.add_input("pitch_over", np.radians(2.0), units="rad")
+        for name in OUTPUTS:
+            self.add_output(name, _START.get(name, 0.0), units=_UNITS[name],
+                            desc=_DESCRIPTIONS.get(name, ""))
+        self.add_output("pitch_over_used", np.radians(2.0), units="rad",
+                        desc="the pitch-over flown (the input)")
         self.add_output("feasible", 1.0, desc="1 when the orbit is reached, else 0")
-        plan = self.options["plan"]
-        self._solver = TrajectorySolver(self.options["mission"], plan, self.options["seed"])
+        self._solver = TrajectorySolver(self.options["mission"], self.options["plan"],
+                                        self.options["seed"])
 
     def setup_partials(self):
-        smooth = [name for name in self._var_rel_names["output"] if name != "feasible"]
-        self.declare_partials(smooth, "*", method="fd", form="forward", step=1e-5,
-                              step_calc="rel_avg")
+        # without a coast in the plan its duration is 0 whatever the inputs
+        self.declare_partials([name for name in DIFFERENTIATED if self.options["plan"].coast
+                               or name != "coast_duration"], "*")
+        self.declare_partials("pitch_over_used", "pitch_over", val=1.0)
 
     @property
     def swarm_searches(self):
         """Solves that needed the particle swarm (the others were warm-started)."""
         return self._solver.swarm_searches
 
+    def _layout(self):
+        """(name, size) of the inputs in the order of the parameter vector."""
+        return [(name, self._var_rel2meta[name]["size"])
+                for name in self._var_rel_names["input"]]
+
+    def _parameters(self, inputs):
+        return np.concatenate([np.ravel(inputs[name]) for name, _ in self._layout()])
+
+    def _vehicle_of(self, parameters, coast=False):
+        """(Vehicle, Flight) that the parameter vector (the inputs, flattened) describes."""
+        values, at = {}, 0
+        for name, size in self._layout():
+            values[name] = parameters[at:at + size]
+            at += size
+        n = self.options["num_stages"]
+        stages = tuple(Stage(*(float(values[key][i]) for key in STAGE_FIELDS),
+                             name=f"stage {i + 1}") for i in range(n))
+        vehicle = Vehicle(stages, float(values["payload_mass"][0]),
+                          float(values["reference_area"][0]), values["cd"].copy(),
+                          self.options["mach"], float(values["fairing_mass"][0]))
+        pitch = float(np.degrees(values["pitch_over"][0]))
+        plan = replace(self.options["plan"], vertical_time=float(values["vertical_time"][0]),
+                       pitch_over=pitch)
+        return vehicle, Flight(plan, pitch, self.options["mission"].target(), coast)
+
     def vehicle(self, inputs):
         """The Vehicle the inputs describe."""
-        n = self.options["num_stages"]
-        stages = tuple(Stage(*(inputs[name][i] for name, _, _ in _PER_STAGE),
-                             name=f"stage {i + 1}") for i in range(n))
-        return Vehicle(stages, inputs["payload_mass"][0], inputs["reference_area"][0],
-                       np.array(inputs["cd"]), self.options["mach"],
-                       inputs["fairing_mass"][0])
+        return self._vehicle_of(self._parameters(inputs))[0]
 
     def recorded_extras(self):
         """What a recorder stores with each case besides the outputs: the time history of
         the last solve and the vehicle flown, as the tables of a vehicle file."""
         if self.result is None:
             return {}
-        plan = replace(self._solver.plan, pitch_over=self.result.pitch_over_deg)
         return {"trajectory": dict(self.result.history),
                 "vehicle": vehicle_tables(self.pathname or "vehicle", self._vehicle,
-                                         self.options["mission"], plan)}
+                                          self.options["mission"], self._solver.plan)}
+
+    def _flight(self, flight):
+        """The flight of the last solve: with or without coast as its solution."""
+        return replace(flight, coast=self.result.coast_problem)
 
     def compute(self, inputs, outputs):
-        pitch = None if self.options["choose_pitch_over"] else np.degrees(
-            inputs["pitch_over"][0])
-        plan = self.options["plan"]
-        self._solver.plan = FlightPlan(inputs["vertical_time"][0], pitch, plan.coast,
-                                       plan.gravity_turn_stages)
-        vehicle = self.vehicle(inputs)
+        vehicle, flight = self._vehicle_of(self._parameters(inputs))
+        self._solver.plan = flight.plan
         result = self._solver.solve(vehicle)
         self.result, self._vehicle = result, vehicle
         self.solves += 1
+        outputs["pitch_over_used"] = inputs["pitch_over"]
+        outputs["feasible"] = 1.0 if result.reaches_orbit else 0.0
+        if result.converged:
+            _, y = evaluate(vehicle, self._flight(flight), np.array(result.unknowns)[:, None])
+            for name, value in zip(OUTPUTS, y[:, 0]):
+                outputs[name] = value
+            return
         last = vehicle.stages[-1]
-        outputs["pitch_over_used"] = np.radians(result.pitch_over_deg) if np.isfinite(
-            result.pitch_over_deg) else 0.0
+        outputs["last_burn_duration"] = last.burn_time
+        outputs["coast_duration"] = 0.0
+        outputs["last_stage_propellant_used"] = last.propellant_mass / (
+            1.0 + self.options["sizing_reserve"])
+        outputs["propellant_margin"] = -last.propellant_mass
+        outputs["altitude_error"], outputs["speed_error"], outputs[
+            "flight_path_angle_error"] = result.target
         outputs["max_dynamic_pressure"] = result.max_dynamic_pressure
         outputs["max_axial_acceleration"] = result.max_axial_acceleration * STANDARD_GRAVITY
-        if result.converged:
-            outputs["last_burn_duration"] = result.last_burn_duration
-            outputs["coast_duration"] = result.coast_duration
-            outputs["last_stage_propellant_used"] = result.last_stage_propellant_used
-            outputs["propellant_margin"] = result.propellant_margin
-            errors = result.insertion_error
+
+    def compute_partials(self, inputs, partials):
+        layout = self._layout()
+        if self.result is None or not self.result.converged:
+            jacobian = np.zeros((len(DIFFERENTIATED), sum(size for _, size in layout)))
         else:
-            outputs["last_burn_duration"] = last.burn_time
-            outputs["coast_duration"] = 0.0
-            outputs["last_stage_propellant_used"] = last.propellant_mass / (
-                1.0 + self.options["sizing_reserve"])
-            outputs["propellant_margin"] = -last.propellant_mass
-            errors = result.target
-        outputs["altitude_error"], outputs["speed_error"], outputs[
-            "flight_path_angle_error"] = errors
-        outputs["feasible"] = 1.0 if result.reaches_orbit else 0.0
+            flight = self._flight(self._vehicle_of(self._parameters(inputs))[1])
+            jacobian = sensitivities(
+                lambda p: self._vehicle_of(p, flight.coast),
+                self._parameters(inputs), flight, np.array(self.result.unknowns))
+        for row, output in enumerate(DIFFERENTIATED):
+            if output == "coast_duration" and not self.options["plan"].coast:
+                continue
+            at = 0
+            for name, size in layout:
+                partials[output, name] = jacobian[row, at:at + size]
+                at += size

@@ -2,15 +2,23 @@
 
 `TrajectorySolver.solve(vehicle)` flies the vertical rise, pitch-over and gravity turn,
 then solves the free flight: a Newton-type shooting solve warm-started from the previous
-solution when there is one, else (or when that fails) seeded by a particle swarm search.
-A vehicle that cannot reach the orbit gives a result with `reaches_orbit = False` and a
-`reason`, never an exception. With no pitch-over in the flight plan the solver picks the
+solution when there is one; when that fails, continuation from the last solved vehicle
+(the vehicle and flight plan blended from that one to this one in steps, each solve
+starting from the last); only without a solved vehicle, or when the continuation
+fails, a particle swarm search seeds the Newton solve (tried with SWARM_ATTEMPTS
+seeds from `seed` on).
+
+The last burn is not limited to the last stage's load: a vehicle short of propellant
+burns on (in the model) until it reaches the orbit, so its propellant margin is
+negative and varies smoothly with the design. Whether a vehicle reaches orbit is that
+margin's sign, not the swarm's luck. A vehicle that cannot reach the orbit gives a
+result with `reaches_orbit = False` and a `reason`, never an exception. With no pitch-over in the flight plan the solver picks the
 one that minimises the last burn: a grid of pitch-over angles flown as one vectorised
 batch, then a bounded Brent search (scipy) around the best of them.
 """
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from scipy.optimize import minimize_scalar
@@ -20,10 +28,15 @@ from components.trajectory.air import air
 from components.trajectory.ascent import fly_ascent, lift_off_thrust_to_weight
 from components.trajectory.dynamics import GAMMA, LG, LV, H, V, X, optimal_steering
 from components.trajectory.free_flight import FreeFlight
+from components.trajectory.vehicle import blend, blendable
 
 PITCH_OVER_RANGE = (0.1, 15.0)  # deg, searched when the flight plan leaves it free
 PITCH_OVER_GRID = 9
 PITCH_OVER_TOLERANCE = 1e-3  # deg
+SWARM_ATTEMPTS = 4  # seeds tried, from the solver's own, before a cold solve gives up
+# continuation from the last solved vehicle: first step, smallest step (fractions of the
+# way), and the most steps tried
+CONTINUATION_FIRST_STEP, CONTINUATION_SMALLEST_STEP, CONTINUATION_STEPS = 0.5, 1.0 / 512, 60
 
 
 @dataclass
@@ -45,6 +58,8 @@ class TrajectoryResult:
     max_dynamic_pressure: float = 0.0
     max_axial_acceleration: float = 0.0  # in units of g0
     costates_initial: tuple = ()
+    unknowns: tuple = ()  # the solved unknowns z of the free flight (see FreeFlight)
+    coast_problem: bool = False  # z is that of the problem with coast
     integrations: int = 0  # trajectories integrated in free flight (swarm included)
     wall_time: float = 0.0
     history: dict = field(default_factory=dict)  # t, x, h, v, gamma, mass, alpha, q, ...
@@ -67,7 +82,9 @@ class TrajectorySolver:
         self.mission, self.plan, self.seed, self.compiled = mission, plan, seed, compiled
         self._warm = {}  # unknown vector of the last full solve, per problem size
         self._jacobians = {}  # and the Jacobian of the conditions there
+        self._anchor = None  # (vehicle, vertical time, pitch, problem size, z) last solved
         self.swarm_searches = 0  # solves that fell back to the particle swarm
+        self.continuations = 0  # solves reached by continuation from the last vehicle
 
     def solve(self, vehicle):
         """Optimal ascent of `vehicle`; a TrajectoryResult."""
@@ -105,7 +122,7 @@ class TrajectorySolver:
             return TrajectoryResult(False, False, str(reason), pitch, target)
         t, x, h, v, gamma, mass = (float(value[0]) for value in ascent.end())
         turn_end = _point(t, x, h, v, gamma, mass)
-        problem, z, converged = self._free_flight(vehicle, (x, h, v, gamma))
+        problem, z, converged = self._free_flight(vehicle, (x, h, v, gamma), pitch)
         result = self._result(vehicle, problem, z, converged, pitch, turn_end)
         if history:
             result.history = self._history(ascent, problem, z)
@@ -114,12 +131,14 @@ class TrajectorySolver:
                 result.history["axial_acceleration"].max() / STANDARD_GRAVITY)
         return result
 
-    def _free_flight(self, vehicle, start):
+    def _free_flight(self, vehicle, start, pitch=None):
         """(problem, z, converged) of the free flight from start = (x, h, V, gamma).
 
-        Warm start first; else the swarm and Newton on the problem without coast, then,
-        when the plan has a coast, continuation in the coast duration. A coast problem
-        with no positive solution falls back to the solution without coast.
+        Warm start first; else continuation from the last solved vehicle (when pitch,
+        the pitch-over flown in deg, is given); else the swarm and Newton on the problem
+        without coast, then, when the plan has a coast, continuation in the coast
+        duration. A coast problem with no positive solution falls back to the solution
+        without coast.
         """
         target, stage = self.mission.target(), self.plan.gravity_turn_stages
         direct = FreeFlight(vehicle, start, stage, False, target, self.compiled)
@@ -133,23 +152,74 @@ class TrajectorySolver:
                     return problem, z, True  # warm stays: the next perturbation starts there
             z, _, converged = problem.refine(warm)
             if converged:
-                self._remember(problem, z)
+                self._remember(problem, z, vehicle, pitch)
+                return problem, z, True
+        if pitch is not None and self._anchor is not None:
+            z = self._continue(vehicle, pitch, problem)
+            if z is not None:
+                self.continuations += 1
+                self._remember(problem, z, vehicle, pitch)
                 return problem, z, True
         self.swarm_searches += 1
-        z, _, converged = direct.refine(direct.search(self.seed))
-        if converged:
-            self._remember(direct, z)
+        for attempt in range(SWARM_ATTEMPTS):
+            z, _, converged = direct.refine(direct.search(self.seed + attempt))
+            if converged:
+                self._remember(direct, z, vehicle, pitch)
+                break
         if self.plan.coast and converged:
             with_coast, coast_converged = coasting.coast_from(z)
             if coast_converged:
-                self._remember(coasting, with_coast)
+                self._remember(coasting, with_coast, vehicle, pitch)
                 coasting.integrations += direct.integrations
                 return coasting, with_coast, True
         return direct, z, converged
 
-    def _remember(self, problem, z):
-        """Keep a full solve's unknowns and Jacobian to start the next solves from."""
+    def _continue(self, vehicle, pitch, problem):
+        """z of `problem` (the free flight of `vehicle`) reached by continuation from the
+        last solved vehicle, or None.
+
+        The vehicle, vertical time and pitch-over are blended from the last solved ones
+        to these, s from 0 to 1; each step's solve starts from the secant prediction of
+        the last two. The step doubles after a success and halves after a failure.
+        """
+        old, old_vertical, old_pitch, size, z = self._anchor
+        if size != problem.size or not blendable(old, vehicle):
+            return None
+        done, step, path = 0.0, CONTINUATION_FIRST_STEP, [(0.0, z)]
+        for _ in range(CONTINUATION_STEPS):
+            s = min(done + step, 1.0)
+            plan = replace(self.plan, vertical_time=(1 - s) * old_vertical
+                           + s * self.plan.vertical_time)
+            middle = blend(old, vehicle, s)
+            ascent = fly_ascent(middle, plan, [(1 - s) * old_pitch + s * pitch])
+            trial = None
+            if not ascent.failure()[0]:
+                start = tuple(float(value[0]) for value in ascent.end()[1:5])
+                flight = FreeFlight(middle, start, plan.gravity_turn_stages, problem.coast,
+                                    problem.target, self.compiled)
+                guess = path[-1][1]
+                if len(path) > 1:  # secant predictor along the path
+                    (s0, z0), (s1, z1) = path[-2], path[-1]
+                    guess = z1 + (z1 - z0) * (s - s1) / (s1 - s0)
+                trial, _, converged = flight.refine(guess)
+                trial = trial if converged else None
+            if trial is None:
+                step /= 2.0
+                if step < CONTINUATION_SMALLEST_STEP:
+                    return None
+                continue
+            if s == 1.0:
+                return trial
+            done, step = s, min(2.0 * step, 1.0)
+            path.append((s, trial))
+        return None
+
+    def _remember(self, problem, z, vehicle, pitch):
+        """Keep a full solve's unknowns and Jacobian to start the next solves from, and
+        its vehicle to continue from."""
         self._warm[problem.size] = z
+        if pitch is not None:
+            self._anchor = (vehicle, self.plan.vertical_time, pitch, problem.size, z)
         jacobian = problem.jacobian(z)
         if np.all(np.isfinite(jacobian)):
             self._jacobians[problem.size] = jacobian
@@ -204,6 +274,7 @@ class TrajectorySolver:
                          final_mass),
             insertion_error=tuple(float(v) for v in y[[H, V, GAMMA]] - target),
             costates_initial=tuple(float(v) for v in z[:3]),
+            unknowns=tuple(float(v) for v in z), coast_problem=problem.coast,
             integrations=problem.integrations)
 
     def _history(self, ascent, problem, z):

@@ -1,9 +1,10 @@
 """The fixed vehicle, mission and flight plan a trajectory solve works on, checked on creation."""
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
-from scipy.interpolate import CubicHermiteSpline, PchipInterpolator
+from scipy.interpolate import PchipInterpolator
 
 from components.aerodynamics import MACH_GRID
 from components.checks import (require_at_least, require_finite, require_in_range,
@@ -72,19 +73,23 @@ class Vehicle:
         above = sum(s.propellant_mass + s.inert_mass for s in self.stages[index:])
         return above + self.payload_mass + (self.fairing_mass if index == 0 else 0.0)
 
+    @cached_property
+    def _drag_spline(self):
+        """The monotone cubic (PCHIP) through the Cd table, built once per vehicle."""
+        return PchipInterpolator(self.mach, self.cd) if self.mach.size >= 2 else None
+
     def drag_slopes(self):
         """dCd/dM at the table's Mach numbers: the slopes of the monotone cubic (PCHIP)
         through the table, so Cd(M) is smooth (C1) and never overshoots the data."""
-        if self.mach.size < 2:
+        if self._drag_spline is None:
             return np.zeros(self.mach.size)
-        return PchipInterpolator(self.mach, self.cd).derivative()(self.mach)
+        return self._drag_spline.derivative()(self.mach)
 
     def drag_coefficient(self, mach):
         """Cd at the given Mach numbers (PCHIP in the table, constant beyond its ends)."""
-        if self.mach.size < 2:
+        if self._drag_spline is None:
             return np.full(np.shape(mach), self.cd[0])
-        spline = CubicHermiteSpline(self.mach, self.cd, self.drag_slopes())
-        return spline(np.clip(mach, self.mach[0], self.mach[-1]))
+        return self._drag_spline(np.clip(mach, self.mach[0], self.mach[-1]))
 
 
 @dataclass(frozen=True)
@@ -125,10 +130,29 @@ class FlightPlan:
         require_at_least("gravity turn stages", self.gravity_turn_stages, 1)
 
 
+STAGE_FIELDS = ("propellant_mass", "inert_mass", "thrust_vac", "isp_vac", "exit_area")
+
+
+def blendable(a, b):
+    """Whether vehicles a and b can be blended: as many stages, the same Mach table."""
+    return len(a.stages) == len(b.stages) and np.array_equal(a.mach, b.mach)
+
+
+def blend(a, b, s):
+    """The vehicle a fraction s of the way from a (s = 0) to b (s = 1), every number
+    interpolated linearly: the path of a continuation from a solved vehicle to a new one."""
+    def mix(x, y):
+        return (1.0 - s) * x + s * y
+    stages = tuple(Stage(*(mix(getattr(p, key), getattr(q, key)) for key in STAGE_FIELDS),
+                         name=q.name) for p, q in zip(a.stages, b.stages))
+    return Vehicle(stages, mix(a.payload_mass, b.payload_mass),
+                   mix(a.reference_area, b.reference_area), mix(a.cd, b.cd), b.mach,
+                   mix(a.fairing_mass, b.fairing_mass))
+
+
 def vehicle_tables(name, vehicle, mission, plan):
     """The tables of a vehicle file for `mdo fly` (inverse of mdo.vehicle_file.parse_vehicle)."""
-    stages = [{key: float(getattr(stage, key)) for key in
-               ("propellant_mass", "inert_mass", "thrust_vac", "isp_vac", "exit_area")}
+    stages = [{key: float(getattr(stage, key)) for key in STAGE_FIELDS}
               for stage in vehicle.stages]
     stages[0]["fairing_mass"] = float(vehicle.fairing_mass)
     trajectory = {"vertical_time": float(plan.vertical_time), "coast": bool(plan.coast),

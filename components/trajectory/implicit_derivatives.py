@@ -1,0 +1,102 @@
+"""Outputs of a solved ascent, and their derivatives by the implicit function theorem.
+
+The free-flight unknowns z (initial costates, coast, last burn) solve the shooting
+conditions R(z, p) = 0 of `FreeFlight` for the parameters p of the vehicle and flight
+plan. Along the solution dR = R_z dz + R_p dp = 0, so dz/dp = -R_z^-1 R_p, and an
+output y(z, p) has dy/dp = y_p + y_z dz/dp. R_z and y_z are central differences of one
+vectorised propagation in z; R_p and y_p are central differences in p with z held at the
+solution (one ascent and one propagation per parameter). No boundary-value problem is solved again: the derivatives are
+those of the exact solution, to the integrator, and cost a few milliseconds.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from components.trajectory.ascent import fly_ascent
+from components.trajectory.dynamics import GAMMA, H, V
+from components.trajectory.free_flight import MASS_FLOOR, FreeFlight
+
+OUTPUTS = ("last_burn_duration", "coast_duration", "last_stage_propellant_used",
+           "propellant_margin", "altitude_error", "speed_error", "flight_path_angle_error",
+           "max_dynamic_pressure", "max_axial_acceleration")
+# The insertion errors are residuals of the converged solve (below its tolerance) and
+# zero by construction to first order: they are outputs, not differentiated.
+DIFFERENTIATED = tuple(name for name in OUTPUTS if not name.endswith("_error"))
+# Central-difference steps, relative to each value: 1e-5 for parameters and unknowns
+# alike (at 1e-6 round-off costs ~1e-5 of a derivative that is small by cancellation,
+# such as d last burn / d vertical time with a coast; truncation at 1e-5 is ~1e-10).
+# Parameters below STEP_FLOOR (SI) step as if they were STEP_FLOOR; an unknown is never
+# zero at a solution but for a coast of zero length, which steps by 1e-5 s.
+PARAMETER_STEP, UNKNOWN_STEP = 1e-5, 1e-5
+STEP_FLOOR = 1e-3
+
+
+@dataclass(frozen=True)
+class Flight:
+    """What fixes a trajectory evaluation besides the vehicle: plan, pitch-over (deg),
+    the target and whether the free flight has a coast."""
+
+    plan: object
+    pitch_over_deg: float
+    target: tuple
+    coast: bool
+
+
+def evaluate(vehicle, flight, zs, compiled=True):
+    """(R, y) for unknown vectors zs (size, m): the scaled shooting conditions (size, m)
+    and the outputs named in OUTPUTS (len(OUTPUTS), m), SI units."""
+    plan = flight.plan
+    ascent = fly_ascent(vehicle, plan, [flight.pitch_over_deg], compiled)
+    start = tuple(float(value[0]) for value in ascent.end()[1:5])
+    problem = FreeFlight(vehicle, start, plan.gravity_turn_stages, flight.coast,
+                         flight.target, compiled)
+    run = problem.propagate(zs)
+    coast, burn = problem.durations(zs)
+    last = vehicle.stages[-1]
+    used = last.mass_flow * burn
+    errors = run.final[[H, V, GAMMA]] - np.asarray(flight.target)[:, None]
+    accelerations = [np.full(burn.shape, np.max((ascent.thrust - ascent.drag) / ascent.mass))]
+    for arc in problem.arcs:
+        if arc.thrust > 0.0:  # the acceleration of a burn is largest at its end
+            duration = arc.duration if arc.duration is not None else burn
+            end_mass = np.maximum(arc.mass - arc.mass_flow * duration, MASS_FLOOR * arc.mass)
+            accelerations.append(arc.thrust / end_mass * np.ones_like(burn))
+    y = np.vstack([burn, coast, used, last.propellant_mass - used, errors,
+                   np.full(burn.shape, np.max(ascent.q)), np.max(accelerations, axis=0)])
+    return problem.residuals(run), y
+
+
+def _steps(values):
+    return PARAMETER_STEP * np.maximum(np.abs(values), STEP_FLOOR)
+
+
+def sensitivities(vehicle_of, parameters, flight, z, compiled=True):
+    """dy/dp (len(DIFFERENTIATED), p.size) of the DIFFERENTIATED outputs at the solution z of the parameters p, where
+    vehicle_of(p) -> (vehicle, flight) builds what p describes (flight: a Flight)."""
+    z = np.asarray(z, dtype=float)
+    parameters = np.asarray(parameters, dtype=float)
+    vehicle, base = vehicle_of(parameters)
+    dz = UNKNOWN_STEP * np.where(z != 0.0, np.abs(z), 1.0)
+    stencil = np.column_stack([z + d * e for d, e in zip(dz, np.eye(z.size))]
+                              + [z - d * e for d, e in zip(dz, np.eye(z.size))])
+    r, y = evaluate(vehicle, base, stencil, compiled)
+    n = z.size
+    r_z = (r[:, :n] - r[:, n:]) / (2.0 * dz)
+    y_z = (y[:, :n] - y[:, n:]) / (2.0 * dz)
+    r_p = np.empty((n, parameters.size))
+    y_p = np.empty((len(OUTPUTS), parameters.size))
+    for j, step in enumerate(_steps(parameters)):
+        # one-sided where the step down would leave the allowed (non-negative) range
+        low = parameters[j] - step if parameters[j] >= step else parameters[j]
+        columns = []
+        for value in (parameters[j] + step, low):
+            trial = parameters.copy()
+            trial[j] = value
+            trial_vehicle, trial_flight = vehicle_of(trial)
+            columns.append(evaluate(trial_vehicle, trial_flight, z[:, None], compiled))
+        width = parameters[j] + step - low
+        r_p[:, j] = (columns[0][0] - columns[1][0])[:, 0] / width
+        y_p[:, j] = (columns[0][1] - columns[1][1])[:, 0] / width
+    rows = [OUTPUTS.index(name) for name in DIFFERENTIATED]
+    return (y_p - y_z @ np.linalg.solve(r_z, r_p))[rows]
