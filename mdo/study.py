@@ -21,11 +21,14 @@ import openmdao.api as om
 from components.propulsion import STANDARD_GRAVITY
 from components.trajectory.vehicle import FlightPlan, Mission
 from mdo.launch_vehicle import SIZINGS, STAGE_INPUTS, LaunchVehicle, StageSpec
+from mdo.checked_optimum import Outcome, multistart, optimise, set_design
+from mdo.optimality import check_optimality
+from mdo.progress import DriverProgress
 from mdo.recording import HDF5Recorder
 
 DESIGN_QUANTITIES = ("propellant_mass", "chamber_pressure", "expansion_ratio",
                      "engine_thrust_vac", "diameter", "mixture_ratio")
-DRIVERS = ("SLSQP", "differential_evolution")
+DRIVERS = ("SLSQP", "multistart", "differential_evolution")
 # constraint key -> (model output, conversion factor from the file's unit to the model's)
 CONSTRAINTS = {
     "lift_off_thrust_to_weight": ("lift_off_thrust_to_weight", 1.0),
@@ -42,7 +45,7 @@ _MISSION = {"payload_mass", "orbit_altitude", "latitude", "earth_rotation"}
 _VEHICLE = {"sizing", "reserve", "nose_shape", "nose_fineness", "fairing_length"}
 _TRAJECTORY = {"vertical_time", "pitch_over", "coast"}
 _STAGE = {"propellant", "num_engines", "cycle", "tvc_actuation"} | set(DESIGN_QUANTITIES)
-_DRIVER = {"name", "maxiter", "tol", "seed", "pop_size", "max_gen"}
+_DRIVER = {"name", "maxiter", "tol", "seed", "pop_size", "max_gen", "starts"}
 _RECORDING = {"file"}
 
 
@@ -202,7 +205,8 @@ def parse_study(text, name="study"):
         raise ValueError(f"driver.name = {driver['name']!r} is not known; allowed: "
                          + ", ".join(DRIVERS))
     for key, (low, high) in {"maxiter": (1, 10000), "tol": (1e-14, 1.0), "seed": (0, 2**31),
-                             "pop_size": (4, 10000), "max_gen": (1, 10000)}.items():
+                             "pop_size": (4, 10000), "max_gen": (1, 10000),
+                             "starts": (1, 1000)}.items():
         if key in driver:
             driver[key] = _number(f"driver.{key}", driver[key], low, high)
     recording = _table(data, "recording", _RECORDING).get("file")
@@ -241,7 +245,7 @@ def load_study(path):
 
 def _driver(settings, seed):
     """The OpenMDAO driver the study asks for."""
-    if settings.get("name", "SLSQP") == "SLSQP":
+    if settings.get("name", "SLSQP") in ("SLSQP", "multistart"):
         driver = om.ScipyOptimizeDriver(optimizer="SLSQP", tol=settings.get("tol", 1e-6),
                                         maxiter=int(settings.get("maxiter", 100)), disp=False)
         return driver
@@ -264,7 +268,7 @@ def build_problem(study, recorder=None):
     problem.driver = _driver(study.driver, seed)
     # SLSQP works on design variables scaled to [0, 1]; OpenMDAO's differential evolution
     # samples the box itself and mishandles such scaling, so it gets the raw bounds.
-    scaled = study.driver.get("name", "SLSQP") == "SLSQP"
+    scaled = study.driver.get("name", "SLSQP") != "differential_evolution"
     variables = [(f"stage{i + 1}_{key}", None, quantity)
                  for i, quantities in enumerate(study.stage_inputs)
                  for key, quantity in quantities.items()]
@@ -310,19 +314,24 @@ def build_problem(study, recorder=None):
 
 @dataclass
 class StudyResult:
-    """The problem at the optimum, the driver's status and the recording."""
+    """The problem at the optimum, the checked verdict and the recording."""
 
     problem: om.Problem
-    success: bool
+    success: bool  # the first-order conditions are met (checked, not the driver's claim)
     message: str
     recording: str | None
     wall_time: float
     trajectory_solves: int  # trajectory computes during the run
     swarm_searches: int  # of which cold (particle swarm), the rest warm-started
+    optimality: object = None  # mdo.optimality.OptimalityReport at the design left
+    runs: int = 1  # driver runs: the first, restarts, and every multistart point
 
 
-def run_study(study, out=None):
-    """Run the study's driver; record every case to `out` (or the study's file)."""
+def run_study(study, out=None, start=None, progress=None):
+    """Run the study's driver to a checked optimum; record every case to `out` (or the
+    study's file). start: design variables to start from (name -> value in the units of
+    the design variable), e.g. a neighbouring sweep point's optimum. progress: a stream
+    that gets one line per driver iteration (None: quiet)."""
     path = out or study.recording
     recorder = None
     if path:
@@ -331,14 +340,34 @@ def run_study(study, out=None):
     problem = build_problem(study, recorder)
     trajectory = problem.model.vehicle.trajectory
     solves, searches = trajectory.solves, trajectory.swarm_searches
+    printer = None
+    if progress is not None:
+        printer = DriverProgress(progress, lambda: trajectory.solves - solves)
+        problem.driver.add_recorder(printer)
+        problem.final_setup()
+    if start:
+        set_design(problem, start)
     started = time.perf_counter()
-    problem.run_driver()
+    name = study.driver.get("name", "SLSQP")
+    if name == "multistart":
+        outcome = multistart(problem, int(study.driver.get("starts", 8)),
+                             int(study.driver.get("seed", 0)), printer)
+    elif name == "SLSQP":
+        outcome = optimise(problem, printer)
+    else:
+        problem.run_driver()
+        result = problem.driver.result
+        outcome = Outcome(check_optimality(problem), 1, bool(result.success),
+                          str(result.exit_status))
     wall = time.perf_counter() - started
-    result = problem.driver.result
-    success = bool(result.success) if result is not None else False
-    message = str(getattr(result, "exit_status", ""))
+    verdict = outcome.optimality
+    message = (f"{'SUCCESS' if outcome.success else 'NOT OPTIMAL'}: {verdict.describe()}; "
+               f"{outcome.runs} driver run(s), the driver's last word: "
+               f"{outcome.driver_message or 'none'}")
     if recorder is not None:
-        recorder.set_driver_status(success, message)
+        recorder.set_driver_status(outcome.success, message, optimality=verdict,
+                                   runs=outcome.runs)
     problem.cleanup()
-    return StudyResult(problem, success, message, path, wall, trajectory.solves - solves,
-                       trajectory.swarm_searches - searches)
+    return StudyResult(problem, outcome.success, message, path, wall,
+                       trajectory.solves - solves, trajectory.swarm_searches - searches,
+                       verdict, outcome.runs)

@@ -10,7 +10,10 @@ next case is recorded.
 File layout::
 
     /                          attrs: format = "lv-mdo-cases", format_version = 1, created,
-                               success, message (driver status, once known)
+                               success, message (the run's verdict, once known) and, for
+                               a study, optimality, optimality_tolerance, feasibility,
+                               feasibility_tolerance (measured first-order conditions at
+                               the final design) and driver_runs (restarts included)
     /metadata/user/<key>       free-form metadata given to the constructor (strings as
                                string datasets, other values as below)
     /metadata/versions         attrs: package name -> version ("not installed" if absent)
@@ -312,12 +315,21 @@ class HDF5Recorder(CaseRecorder):
                 file.create_dataset("metadata/viewer_data", dtype=h5py.string_dtype(),
                                     data=json.dumps(model_viewer_data, default=str))
 
-    def set_driver_status(self, success, message=""):
-        """Record whether the driver succeeded, and its message (call after run_driver)."""
+    def set_driver_status(self, success, message="", optimality=None, runs=None):
+        """Record whether the run succeeded and its message (call after the run), with
+        the measured first-order optimality (an OptimalityReport) and the driver runs."""
         if not self._active:
             return
+        attrs = {"success": bool(success), "message": str(message)}
+        if optimality is not None:
+            attrs.update(optimality=float(optimality.stationarity),
+                         optimality_tolerance=float(optimality.tolerance),
+                         feasibility=float(optimality.feasibility),
+                         feasibility_tolerance=float(optimality.feasibility_tolerance))
+        if runs is not None:
+            attrs["driver_runs"] = int(runs)
         with self._writing() as file:
-            file.attrs.update(success=bool(success), message=str(message))
+            file.attrs.update(attrs)
         self._status_set = True
 
     def shutdown(self):

@@ -202,7 +202,11 @@ class HDF5CaseReader:
             self._file.close()
             raise ValueError(f"{self.path} is not an lv-mdo case file (HDF5Recorder)")
         root = _attrs(self._file)
+        # success and message; a study adds the measured optimality (see the recorder)
         self.driver_status = {"success": root.get("success"), "message": root.get("message")}
+        self.driver_status.update({key: root[key] for key in (
+            "optimality", "optimality_tolerance", "feasibility", "feasibility_tolerance",
+            "driver_runs") if key in root})
         metadata = self._file["metadata"]
         self.metadata = read_value(metadata["user"])
         self.versions = _attrs(metadata["versions"])

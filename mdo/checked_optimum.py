@@ -1,0 +1,149 @@
+"""Run a problem's driver until its answer is a checked optimum, not a claim.
+
+SLSQP stops when the objective stops changing, which is not optimality: on the default
+study it used to stop "successfully" at designs 9 % heavier than the optimum. So after
+every run the first-order (KKT) conditions are measured independently of the driver
+(`mdo.optimality.check_optimality`); while they are not met, the driver is restarted
+from where it stopped (a fresh quasi-Newton Hessian) until they are, or until a restart
+no longer improves the design. The best design seen (feasible first, then lightest) is
+the one left in the problem.
+
+A multi-start (`multistart`) runs that from each point of a seeded Latin hypercube of
+the design box and keeps the best: the global option, in the spirit of the source
+thesis's genetic algorithm, with the gradient polish built in.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.stats import qmc
+
+from mdo.optimality import FEASIBILITY_TOLERANCE, check_optimality
+
+MAX_RESTARTS = 6
+# a restart that lowers the objective by less than this fraction has not improved it
+IMPROVEMENT = 1e-6
+
+
+@dataclass
+class Outcome:
+    """How a checked optimisation ended."""
+
+    optimality: object  # OptimalityReport of the design left in the problem
+    runs: int  # driver runs (first run and restarts, over every start)
+    driver_success: bool  # what the driver itself said on its last run
+    driver_message: str
+    starts: list = field(default_factory=list)  # per multistart point: objective, passed
+
+    @property
+    def success(self):
+        """True only at a design that meets the first-order conditions."""
+        return bool(self.optimality.passed)
+
+
+def _objective(problem):
+    driver = problem.driver
+    return float(np.ravel(next(iter(driver.get_objective_values().values())))[0])
+
+
+def _design(problem):
+    return {name: np.array(value) for name, value in
+            problem.driver.get_design_var_values(driver_scaling=False).items()}
+
+
+def set_design(problem, design):
+    """Set design variables (name -> value in the units the driver declared)."""
+    for name, value in design.items():
+        units = problem.driver._designvars[name].get("units")
+        problem.set_val(name, value, units=units)
+
+
+def _better(a, b):
+    """Whether outcome (objective, feasibility) a beats b: feasible first, then lighter."""
+    a_ok, b_ok = a[1] <= FEASIBILITY_TOLERANCE, b[1] <= FEASIBILITY_TOLERANCE
+    if a_ok != b_ok:
+        return a_ok
+    return a[0] < b[0] if a_ok else a[1] < b[1]
+
+
+def _run(problem, progress):
+    if progress is not None:
+        progress.run += 1
+    problem.run_driver()
+    _at_result(problem)
+    result = problem.driver.result
+    return (bool(result is not None and result.success),
+            str(getattr(result, "exit_status", "")))
+
+
+def _at_result(problem):
+    """Leave the model at the optimiser's answer: the driver keeps the last point it
+    evaluated, which may be a line-search trial rather than the answer."""
+    answer = getattr(problem.driver, "_scipy_optimize_result", None)
+    if answer is None or answer.x is None:
+        return
+    variables = problem.driver._designvars
+    scaled = problem.driver.get_design_var_values(driver_scaling=True)
+    now = np.concatenate([np.ravel(scaled[name]) for name in variables])
+    if np.array_equal(now, answer.x):
+        return
+    values, at = {}, 0
+    for name, meta in variables.items():
+        size = int(meta["size"])
+        value = answer.x[at:at + size]
+        at += size
+        scaler, adder = meta.get("total_scaler"), meta.get("total_adder")
+        values[name] = value / (scaler if scaler is not None else 1.0) - (
+            adder if adder is not None else 0.0)
+    set_design(problem, values)
+    problem.run_model()
+
+
+def optimise(problem, progress=None):
+    """Run the driver, then restart it while the optimum is not checked; an Outcome."""
+    runs, best, previous = 0, None, None
+    while True:
+        driver_success, message = _run(problem, progress)
+        runs += 1
+        report = check_optimality(problem)
+        score = (_objective(problem), report.feasibility)
+        if best is None or _better(score, best[0]):
+            best = (score, _design(problem), report)
+        stalled = previous is not None and not _better(
+            (score[0] * (1.0 + IMPROVEMENT), score[1]), previous)
+        if report.passed or stalled or runs > MAX_RESTARTS:
+            break
+        previous = score
+    if best[2] is not report:  # the last run was not the best: go back to the best
+        set_design(problem, best[1])
+        problem.run_model()
+        report = check_optimality(problem)
+    return Outcome(report, runs, driver_success, message)
+
+
+def multistart(problem, starts, seed, progress=None):
+    """`optimise` from `starts` Latin-hypercube points of the design box; the best kept."""
+    variables = problem.driver._designvars
+    sizes = [int(meta["size"]) for meta in variables.values()]
+    lower = np.concatenate([np.broadcast_to(meta["lower"], (size,)) for meta, size
+                            in zip(variables.values(), sizes)])
+    upper = np.concatenate([np.broadcast_to(meta["upper"], (size,)) for meta, size
+                            in zip(variables.values(), sizes)])
+    points = qmc.LatinHypercube(d=lower.size, seed=seed).random(starts)
+    best, runs, summary = None, 0, []
+    for point in points:
+        # the bounds in the driver's metadata are in the declared units, unscaled
+        values = np.split(lower + point * (upper - lower), np.cumsum(sizes)[:-1])
+        set_design(problem, dict(zip(variables, values)))
+        outcome = optimise(problem, progress)
+        runs += outcome.runs
+        score = (_objective(problem), outcome.optimality.feasibility)
+        summary.append({"objective": score[0], "passed": outcome.success})
+        if best is None or _better(score, best[0]):
+            best = (score, _design(problem), outcome)
+    set_design(problem, best[1])
+    problem.run_model()
+    final = best[2]
+    return Outcome(check_optimality(problem), runs, final.driver_success,
+                   final.driver_message, summary)
+
