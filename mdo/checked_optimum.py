@@ -23,6 +23,8 @@ from mdo.optimality import FEASIBILITY_TOLERANCE, check_optimality
 MAX_RESTARTS = 6
 # a restart that lowers the objective by less than this fraction has not improved it
 IMPROVEMENT = 1e-6
+RESTART_TIGHTENING, SMALLEST_TOLERANCE = 1e-2, 1e-12  # of the driver's tol, per restart
+STALLS = 2  # restarts in a row without improvement that end the restarts
 
 
 @dataclass
@@ -56,6 +58,14 @@ def set_design(problem, design):
     for name, value in design.items():
         units = problem.driver._designvars[name].get("units")
         problem.set_val(name, value, units=units)
+
+
+def _move_to(problem, design):
+    """Run the model at `design` and record it as a driver case, so that the last case
+    recorded is always the design the problem is left at."""
+    set_design(problem, design)
+    problem.run_model()
+    problem.driver.record_iteration()
 
 
 def _better(a, b):
@@ -95,28 +105,41 @@ def _at_result(problem):
         scaler, adder = meta.get("total_scaler"), meta.get("total_adder")
         values[name] = value / (scaler if scaler is not None else 1.0) - (
             adder if adder is not None else 0.0)
-    set_design(problem, values)
-    problem.run_model()
+    _move_to(problem, values)
 
 
 def optimise(problem, progress=None):
-    """Run the driver, then restart it while the optimum is not checked; an Outcome."""
-    runs, best, previous = 0, None, None
-    while True:
-        driver_success, message = _run(problem, progress)
-        runs += 1
-        report = check_optimality(problem)
-        score = (_objective(problem), report.feasibility)
-        if best is None or _better(score, best[0]):
-            best = (score, _design(problem), report)
-        stalled = previous is not None and not _better(
-            (score[0] * (1.0 + IMPROVEMENT), score[1]), previous)
-        if report.passed or stalled or runs > MAX_RESTARTS:
-            break
-        previous = score
+    """Run the driver, then restart it while the optimum is not checked; an Outcome.
+
+    Each restart tightens the driver's stopping tolerance (`tol`) by RESTART_TIGHTENING:
+    a stop the check rejects came from a tolerance too loose for the point. The restarts
+    end when the check passes, after STALLS restarts in a row that did not improve the
+    design, or after MAX_RESTARTS.
+    """
+    runs, best, previous, stalls = 0, None, None, 0
+    options = problem.driver.options
+    tolerance = options["tol"] if "tol" in options else None
+    try:
+        while True:
+            driver_success, message = _run(problem, progress)
+            runs += 1
+            report = check_optimality(problem)
+            score = (_objective(problem), report.feasibility)
+            if best is None or _better(score, best[0]):
+                best = (score, _design(problem), report)
+            improved = previous is None or _better(
+                (score[0] * (1.0 + IMPROVEMENT), score[1]), previous)
+            stalls = 0 if improved else stalls + 1
+            if report.passed or stalls >= STALLS or runs > MAX_RESTARTS:
+                break
+            previous = score
+            if tolerance is not None:
+                options["tol"] = max(options["tol"] * RESTART_TIGHTENING, SMALLEST_TOLERANCE)
+    finally:
+        if tolerance is not None:
+            options["tol"] = tolerance
     if best[2] is not report:  # the last run was not the best: go back to the best
-        set_design(problem, best[1])
-        problem.run_model()
+        _move_to(problem, best[1])
         report = check_optimality(problem)
     return Outcome(report, runs, driver_success, message)
 
@@ -141,8 +164,7 @@ def multistart(problem, starts, seed, progress=None):
         summary.append({"objective": score[0], "passed": outcome.success})
         if best is None or _better(score, best[0]):
             best = (score, _design(problem), outcome)
-    set_design(problem, best[1])
-    problem.run_model()
+    _move_to(problem, best[1])
     final = best[2]
     return Outcome(check_optimality(problem), runs, final.driver_success,
                    final.driver_message, summary)

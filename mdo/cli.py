@@ -82,11 +82,12 @@ def _optimize(args):
     from mdo.study import load_study, run_study
 
     study = load_study(args.study)
-    result = run_study(study, args.out)
+    result = run_study(study, args.out, progress=None if args.quiet else sys.stderr)
     print(f"{study.name}: lift-off mass minimised in {result.wall_time:.1f} s, "
           f"{result.trajectory_solves} trajectory solves "
           f"({result.swarm_searches} needed the particle swarm)")
-    print(design_report(result.problem, len(study.stages), result.success, result.message))
+    print(design_report(result.problem, len(study.stages), result.success, result.message,
+                        result.optimality, result.runs))
     if result.recording:
         print(f"\ncases recorded in {result.recording}")
 
@@ -122,6 +123,8 @@ def build_parser():
     optimize.add_argument("study", help="study file, see studies/small_launcher.toml")
     optimize.add_argument("--out", metavar="FILE.h5",
                           help="record the cases here (default: the study's recording.file)")
+    optimize.add_argument("--quiet", action="store_true",
+                          help="no line per driver iteration on stderr")
     optimize.set_defaults(run=_optimize)
 
     register_case_commands(commands)

@@ -21,11 +21,12 @@ from scipy.optimize import lsq_linear
 from mdo.recording.reader import FEASIBILITY_RTOL, INFINITE_BOUND, constraint_violation
 
 # Largest Lagrangian gradient accepted, relative to the objective gradient (see
-# check_optimality). The model's totals rest partly on finite differences (the
-# trajectory's partials), so a test much below 1e-4 would judge their noise; a point that
-# is not stationary leaves a residual of order 1e-2 to 1 (SLSQP stopped early on the
-# Rosenbrock function: 1). 1e-3 sits between the two.
-STATIONARITY_TOLERANCE = 1e-3
+# check_optimality). The model's totals are accurate to ~1e-7 (the trajectory's by the
+# implicit function theorem, the others analytic or complex step), and its optima
+# measure 1e-8 to 1e-5; points that are not stationary leave 1e-3 to 1 (SLSQP stopped
+# early by a loose tol on the default study: 1.3e-3 at 0.5 % above the optimum, 7e-2 at
+# 23 %; on the Rosenbrock function: 1). 1e-4 sits between the two.
+STATIONARITY_TOLERANCE = 1e-4
 # A constraint is met within 1e-5 of max(1, |bound|), the study's own feasibility test.
 FEASIBILITY_TOLERANCE = FEASIBILITY_RTOL
 # A bound is active when its scaled slack is below 1e-4: ten times the feasibility

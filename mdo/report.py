@@ -1,9 +1,11 @@
 """Readable report of an optimised design: a table per stage, the vehicle, the ascent,
-the constraints with their activity, and the driver's status."""
+the constraints with their activity, and the verdict: the measured first-order
+optimality and feasibility, and the driver runs it took."""
 
 import numpy as np
 
 from components.propulsion import STANDARD_GRAVITY
+from mdo.optimality import ACTIVITY_TOLERANCE, FEASIBILITY_TOLERANCE
 
 # (label, variable of stage i, units shown, format)
 _STAGE_ROWS = (
@@ -42,9 +44,11 @@ def _value(problem, name, units):
     return float(np.ravel(problem.get_val(name, units=units))[0])
 
 
-def constraint_activity(problem, tolerance=1e-4):
+def constraint_activity(problem, tolerance=ACTIVITY_TOLERANCE,
+                        feasibility=FEASIBILITY_TOLERANCE):
     """[(name, value, lower, upper, status)] of the driver's constraints, in their units;
-    status is 'active' within `tolerance` (relative) of a bound, 'VIOLATED' beyond it."""
+    status is 'active' within `tolerance` (relative) of a bound, 'VIOLATED' beyond it by
+    more than `feasibility` (relative, the study's feasibility tolerance)."""
     rows = []
     for name, meta in problem.driver._cons.items():
         value = float(np.ravel(problem.get_val(meta["source"]))[0])
@@ -56,7 +60,7 @@ def constraint_activity(problem, tolerance=1e-4):
             if bound is None:
                 continue
             excess = sign * (value - bound) / max(abs(bound), 1.0)
-            if excess > tolerance:
+            if excess > feasibility:
                 status = "VIOLATED"
             elif excess > -tolerance and status != "VIOLATED":
                 status = "active"
@@ -64,8 +68,9 @@ def constraint_activity(problem, tolerance=1e-4):
     return rows
 
 
-def design_report(problem, num_stages, success, message):
-    """The text report of the problem's current design."""
+def design_report(problem, num_stages, success, message, optimality=None, runs=None):
+    """The text report of the problem's current design; optimality: the OptimalityReport
+    measured there, runs: the driver runs it took (restarts included)."""
     lines = ["", "Stages"]
     header = f"  {'':28}" + "".join(f"{f'stage {i + 1}':>14}" for i in range(num_stages))
     lines.append(header)
@@ -89,5 +94,13 @@ def design_report(problem, num_stages, success, message):
                                                                      ("upper", upper))
                            if bound is not None)
         lines.append(f"  {name:34} {value:14.6g}  {bounds:24} {status}".rstrip())
-    lines += ["", f"Driver: {'success' if success else 'FAILED'} ({message})"]
+    lines += ["", "Verdict"]
+    if optimality is not None:
+        lines += [f"  {'first-order optimality':34} {optimality.stationarity:.2e} "
+                  f"(tolerance {optimality.tolerance:.0e})",
+                  f"  {'feasibility':34} {optimality.feasibility:.2e} "
+                  f"(tolerance {optimality.feasibility_tolerance:.0e})"]
+    if runs is not None:
+        lines.append(f"  {'driver runs':34} {runs}")
+    lines.append(f"  {'result':34} {'SUCCESS' if success else 'FAILED'}: {message}")
     return "\n".join(lines)

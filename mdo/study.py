@@ -325,6 +325,7 @@ class StudyResult:
     swarm_searches: int  # of which cold (particle swarm), the rest warm-started
     optimality: object = None  # mdo.optimality.OptimalityReport at the design left
     runs: int = 1  # driver runs: the first, restarts, and every multistart point
+    starts: list = field(default_factory=list)  # multistart: objective, passed per start
 
 
 def run_study(study, out=None, start=None, progress=None):
@@ -344,7 +345,7 @@ def run_study(study, out=None, start=None, progress=None):
     if progress is not None:
         printer = DriverProgress(progress, lambda: trajectory.solves - solves)
         problem.driver.add_recorder(printer)
-        problem.final_setup()
+    problem.final_setup()  # the driver knows its design variables from here on
     if start:
         set_design(problem, start)
     started = time.perf_counter()
@@ -361,8 +362,11 @@ def run_study(study, out=None, start=None, progress=None):
                           str(result.exit_status))
     wall = time.perf_counter() - started
     verdict = outcome.optimality
+    starts = (f"best of {len(outcome.starts)} Latin-hypercube starts "
+              f"({sum(start['passed'] for start in outcome.starts)} checked optima); "
+              if outcome.starts else "")
     message = (f"{'SUCCESS' if outcome.success else 'NOT OPTIMAL'}: {verdict.describe()}; "
-               f"{outcome.runs} driver run(s), the driver's last word: "
+               f"{starts}{outcome.runs} driver run(s), the driver's last word: "
                f"{outcome.driver_message or 'none'}")
     if recorder is not None:
         recorder.set_driver_status(outcome.success, message, optimality=verdict,
@@ -370,4 +374,4 @@ def run_study(study, out=None, start=None, progress=None):
     problem.cleanup()
     return StudyResult(problem, outcome.success, message, path, wall,
                        trajectory.solves - solves, trajectory.swarm_searches - searches,
-                       verdict, outcome.runs)
+                       verdict, outcome.runs, outcome.starts)

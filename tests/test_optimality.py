@@ -65,7 +65,7 @@ def test_unconstrained_quadratic_fails_away_from_its_minimum():
 def test_describe_states_measures_tolerances_and_verdict():
     problem = unconstrained()
     assert check_at(problem, x=1.0, y=-2.0).describe() == (
-        "first-order optimality 0.0e+00 (tolerance 1e-03), "
+        "first-order optimality 0.0e+00 (tolerance 1e-04), "
         "feasibility 0.0e+00 (tolerance 1e-05): met")
     assert check_at(problem, x=1.5, y=-2.0).describe().endswith(": NOT met")
 

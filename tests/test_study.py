@@ -1,5 +1,6 @@
 """The coupled model and the default study: derivatives, optimality, export, bad files."""
 
+import io
 import json
 import tomllib
 from dataclasses import replace
@@ -8,7 +9,9 @@ from pathlib import Path
 import pytest
 
 from mdo.cli import main
+from mdo.optimality import check_optimality
 from mdo.recording import HDF5CaseReader
+from mdo.report import design_report
 from mdo.study import build_problem, load_study, parse_study, run_study
 from mdo.vehicle_file import parse_vehicle
 from tests.conftest import assert_sensitivities_match
@@ -125,6 +128,65 @@ def test_the_recording_holds_what_the_problem_held(optimised):
             problem.get_val("stage2_chamber_pressure", units="MPa")[0], rel=1e-12)
         history = last.trajectory()
         assert history["h"][-1] == pytest.approx(study.mission.orbit_altitude, abs=1.0)
+
+
+def test_the_recording_and_the_report_hold_the_measured_optimality(optimised):
+    _, result, path = optimised
+    with HDF5CaseReader(str(path)) as reader:
+        status = reader.driver_status
+    assert status["optimality"] == pytest.approx(result.optimality.stationarity)
+    assert status["optimality"] <= status["optimality_tolerance"]
+    assert status["feasibility"] <= status["feasibility_tolerance"]
+    assert status["driver_runs"] == result.runs >= 1
+    report = design_report(result.problem, 2, result.success, result.message,
+                           result.optimality, result.runs)
+    assert f"{result.optimality.stationarity:.2e}" in report and "SUCCESS" in report
+
+
+def test_an_early_stop_slsqp_calls_success_is_flagged_then_restarted(optimised):
+    # A loose stopping tolerance makes SLSQP stop after a few iterations, 23 % heavier
+    # than the optimum, and report success. The first-order check must reject that
+    # point; the study restarts from it (tighter each time) and reaches the optimum.
+    study, reference, _ = optimised
+    loose = replace(study, driver={**study.driver, "tol": 1e-2}, recording=None)
+    problem = build_problem(loose)
+    problem.run_driver()
+    assert problem.driver.result.success
+    assert not check_optimality(problem).passed
+    restarted = run_study(loose)
+    assert restarted.success and restarted.runs > 1
+    assert restarted.problem.get_val("lift_off_mass")[0] == pytest.approx(
+        reference.problem.get_val("lift_off_mass")[0], rel=5e-4)
+
+
+def test_another_swarm_seed_gives_the_same_optimum(optimised):
+    # The swarm only seeds the first trajectory solve; feasibility and the optimum
+    # must not depend on it (the issue: seeds 0-7 once spread over 9 %).
+    study, reference, _ = optimised
+    other = run_study(replace(study, driver={**study.driver, "seed": 7}, recording=None))
+    assert other.success
+    assert other.problem.get_val("lift_off_mass")[0] == pytest.approx(
+        reference.problem.get_val("lift_off_mass")[0], rel=1e-6)
+
+
+def test_a_restart_from_the_optimum_stays_there(optimised):
+    study, reference, _ = optimised
+    design = reference.problem.driver.get_design_var_values(driver_scaling=False)
+    again = run_study(replace(study, recording=None), start=design)
+    assert again.success and again.runs == 1
+    assert again.problem.get_val("lift_off_mass")[0] == pytest.approx(
+        reference.problem.get_val("lift_off_mass")[0], rel=5e-4)
+
+
+def test_the_progress_stream_gets_one_line_per_iteration(optimised):
+    study, *_ = optimised
+    stream = io.StringIO()
+    result = run_study(replace(study, driver={**study.driver, "maxiter": 3}, recording=None),
+                       progress=stream)
+    lines = stream.getvalue().splitlines()
+    assert lines and all("lift_off_mass" in line and "worst violation" in line
+                         for line in lines)
+    assert f"solves {result.trajectory_solves}" in lines[-1]
 
 
 def test_same_seed_same_design():
