@@ -1,38 +1,86 @@
-"""Figures of the default study: wall time, trajectory solves, optimum, seed dependence.
+"""Figures of the default study: is its optimum one design, checked, and fast?
 
 Run: python -m benchmarks.study_figures
-The driver (SLSQP) is deterministic; the seed reaches the particle swarm of the
-trajectory solver, so two seeds show how much the optimum depends on it.
+
+- seeds: the study with driver seeds 0-9 (the seed reaches the trajectory's particle
+  swarm): verdict, lift-off mass, spread, driver time and trajectory solves of each;
+- restart: the study restarted from its own optimum, and the improvement it finds;
+- global: the multistart option (8 Latin-hypercube starts, each polished by SLSQP)
+  against the gradient optimum;
+- sweep point: the study run as a one-point sweep at its own parameters.
 """
 
+import statistics
+import tempfile
 import time
 from dataclasses import replace
 from pathlib import Path
 
 from mdo.study import load_study, run_study
+from mdo.sweep import run_sweep
 
 STUDY = Path(__file__).resolve().parent.parent / "studies" / "small_launcher.toml"
-REPORTED = ("lift_off_mass", "stage1_propellant_mass", "stage2_propellant_mass",
-            "stage1.mass.inert_mass", "stage2.mass.inert_mass")
+SEEDS = range(10)
+# The best design found before this benchmark existed, by restarts (issue "Trustworthy
+# optima"): every seed must end within 0.1 % above it.
+REFERENCE = 25974.0  # kg
+
+
+def _mass(result):
+    return float(result.problem.get_val("lift_off_mass")[0])
+
+
+def _line(label, result):
+    return (f"{label}: {'SUCCESS' if result.success else 'NOT OPTIMAL'}, lift-off mass "
+            f"{_mass(result):.2f} kg, first-order optimality "
+            f"{result.optimality.stationarity:.1e}, driver {result.wall_time:.1f} s, "
+            f"{result.runs} run(s), {result.trajectory_solves} trajectory solves "
+            f"({result.swarm_searches} cold)")
 
 
 def main():
-    base = load_study(STUDY)
-    optima = []
-    for seed in (0, 1):
-        study = replace(base, driver={**base.driver, "seed": seed}, recording=None)
-        started = time.perf_counter()
-        result = run_study(study)
-        wall = time.perf_counter() - started
-        values = {name: float(result.problem.get_val(name)[0]) for name in REPORTED}
-        optima.append(values)
-        print(f"seed {seed}: {result.message}, {wall:.1f} s (driver {result.wall_time:.1f} s), "
-              f"{result.trajectory_solves} trajectory solves, {result.swarm_searches} cold "
-              f"(particle swarm), {result.trajectory_solves - result.swarm_searches} warm")
-        print("  " + ", ".join(f"{name} {value:.2f} kg" for name, value in values.items()))
-    for name in REPORTED:
-        a, b = optima[0][name], optima[1][name]
-        print(f"  seed 0 vs 1: {name} differs by {b - a:+.3e} kg ({(b - a) / a:+.2e})")
+    base = replace(load_study(STUDY), recording=None)
+    results = {}
+    for seed in SEEDS:
+        results[seed] = run_study(replace(base, driver={**base.driver, "seed": seed}))
+        print(_line(f"seed {seed}", results[seed]))
+    masses = [_mass(result) for result in results.values()]
+    best = min(masses)
+    print(f"seeds {SEEDS.start}-{SEEDS.stop - 1}: "
+          f"{sum(r.success for r in results.values())}/{len(masses)} SUCCESS; lift-off mass "
+          f"{min(masses):.2f} to {max(masses):.2f} kg, spread {(max(masses) - best) / best:.2e}"
+          f" (target <= 1e-3); highest vs {REFERENCE:g} kg x 1.001: "
+          f"{max(masses) / (REFERENCE * 1.001) - 1.0:+.2e} (target <= 0)")
+    times = [result.wall_time for result in results.values()]
+    print(f"driver time per study: median {statistics.median(times):.1f} s, max "
+          f"{max(times):.1f} s (target <= 10 s); trajectory solves per study: median "
+          f"{statistics.median(r.trajectory_solves for r in results.values()):.0f}")
+
+    first = results[SEEDS.start]
+    design = first.problem.driver.get_design_var_values(driver_scaling=False)
+    restart = run_study(base, start=design)
+    print(_line("restart from the seed-0 optimum", restart))
+    print(f"  improvement {(_mass(first) - _mass(restart)) / _mass(first):+.2e} "
+          "(target <= 5e-4)")
+
+    started = time.perf_counter()
+    multistart = run_study(replace(base, driver={**base.driver, "name": "multistart",
+                                                 "starts": 8, "seed": 0}))
+    print(_line("multistart, 8 starts", multistart)
+          + f" ({time.perf_counter() - started:.1f} s in all)")
+    print(f"  starts: " + ", ".join(f"{start['objective']:.1f}"
+                                   + ("" if start["passed"] else " (not checked)")
+                                   for start in multistart.starts))
+    print(f"  vs the gradient optimum: {(_mass(multistart) - best) / best:+.2e} "
+          "(target <= 2e-3, or lower)")
+
+    with tempfile.TemporaryDirectory() as folder:
+        sweep = run_sweep(STUDY.read_text(), {"mission.payload_mass": [base.payload_mass]},
+                          out=str(Path(folder) / "point.h5"), progress=False)
+    point = sweep.points[0]
+    print(f"as a sweep point: {point['status']}, lift-off mass {point['objective']:.2f} kg, "
+          f"vs the study {(point['objective'] - _mass(first)) / _mass(first):+.2e} "
+          "(target within 1e-3)")
 
 
 if __name__ == "__main__":

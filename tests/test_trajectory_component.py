@@ -5,10 +5,9 @@ smooth negative margin instead of a cliff."""
 from pathlib import Path
 
 import numpy as np
-import openmdao.api as om
 import pytest
 
-from components.trajectory.component import TrajectoryComp
+from components.trajectory.component import trajectory_problem
 from components.trajectory.implicit_derivatives import DIFFERENTIATED
 from components.trajectory.solver import TrajectorySolver
 from mdo.vehicle_file import load_vehicle
@@ -18,20 +17,7 @@ EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
 def _problem(example="two_stage.toml"):
     _, vehicle, mission, plan = load_vehicle(EXAMPLES / example)
-    problem = om.Problem(reports=False)
-    problem.model.add_subsystem("trajectory", TrajectoryComp(
-        num_stages=len(vehicle.stages), mission=mission, plan=plan, mach=vehicle.mach),
-        promotes=["*"])
-    problem.setup()
-    for name in ("propellant_mass", "inert_mass", "thrust_vac", "isp_vac", "exit_area"):
-        problem.set_val(name, [getattr(stage, name) for stage in vehicle.stages])
-    problem.set_val("payload_mass", vehicle.payload_mass)
-    problem.set_val("reference_area", vehicle.reference_area)
-    problem.set_val("cd", vehicle.cd)
-    problem.set_val("vertical_time", plan.vertical_time)
-    problem.set_val("pitch_over", plan.pitch_over, units="deg")
-    problem.run_model()
-    return problem, vehicle, mission, plan
+    return trajectory_problem(vehicle, mission, plan), vehicle, mission, plan
 
 
 def test_outputs_are_the_solver_result():

@@ -19,7 +19,8 @@ from components.trajectory.compiled import integrate_ascent
 from components.trajectory.dynamics import local_gravity, rk4, state_rates
 
 # RK4 steps of the vertical rise and of each gravity-turn burn: about 1 s steps for a
-# 16 s rise and a 160 s first-stage burn (0.5 s steps change the end state by < 5 cm)
+# 16 s rise and a 160 s first-stage burn. On the examples (130-140 s burns) four times
+# the steps move the end state by < 0.25 m and < 2 mm/s.
 VERTICAL_STEPS, TURN_STEPS = 16, 160
 
 

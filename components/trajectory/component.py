@@ -170,3 +170,24 @@ class TrajectoryComp(om.ExplicitComponent):
             for name, size in layout:
                 partials[output, name] = jacobian[row, at:at + size]
                 at += size
+
+
+def trajectory_problem(vehicle, mission, plan, seed=0):
+    """An OpenMDAO problem of a TrajectoryComp flying `vehicle` (its inputs promoted and
+    set from the vehicle and plan, the model run): the component on its own, for checks
+    and examples."""
+    problem = om.Problem(reports=False)
+    problem.model.add_subsystem("trajectory", TrajectoryComp(
+        num_stages=len(vehicle.stages), mission=mission, plan=plan, mach=vehicle.mach,
+        seed=seed), promotes=["*"])
+    problem.setup()
+    for name in STAGE_FIELDS:
+        problem.set_val(name, [getattr(stage, name) for stage in vehicle.stages])
+    problem.set_val("payload_mass", vehicle.payload_mass)
+    problem.set_val("fairing_mass", vehicle.fairing_mass)
+    problem.set_val("reference_area", vehicle.reference_area)
+    problem.set_val("cd", vehicle.cd)
+    problem.set_val("vertical_time", plan.vertical_time)
+    problem.set_val("pitch_over", plan.pitch_over, units="deg")
+    problem.run_model()
+    return problem
