@@ -12,7 +12,7 @@ and the acceleration limit (in g).
 import time
 import tomllib
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -20,9 +20,8 @@ import openmdao.api as om
 
 from components.propulsion import STANDARD_GRAVITY
 from components.trajectory.vehicle import FlightPlan, Mission
+from mdo.checked_optimum import multistart, optimise, set_design
 from mdo.launch_vehicle import SIZINGS, STAGE_INPUTS, LaunchVehicle, StageSpec
-from mdo.checked_optimum import Outcome, multistart, optimise, set_design
-from mdo.optimality import check_optimality
 from mdo.progress import DriverProgress
 from mdo.recording import HDF5Recorder
 
@@ -332,20 +331,31 @@ def run_study(study, out=None, start=None, progress=None):
     """Run the study's driver to a checked optimum; record every case to `out` (or the
     study's file). start: design variables to start from (name -> value in the units of
     the design variable), e.g. a neighbouring sweep point's optimum. progress: a stream
-    that gets one line per driver iteration (None: quiet)."""
+    that gets one line per driver iteration (None: quiet).
+
+    SLSQP runs with restarts (`mdo.checked_optimum.optimise`); multistart from a Latin
+    hypercube (`multistart`); differential evolution, then the same SLSQP polish from
+    its best design, in a second problem recorded to the same file."""
     path = out or study.recording
     recorder = None
     if path:
         Path(path).parent.mkdir(parents=True, exist_ok=True)
         recorder = HDF5Recorder(path, metadata={"study": study.text, "name": study.name})
-    problem = build_problem(study, recorder)
-    trajectory = problem.model.vehicle.trajectory
-    solves, searches = trajectory.solves, trajectory.swarm_searches
-    printer = None
-    if progress is not None:
-        printer = DriverProgress(progress, lambda: trajectory.solves - solves)
-        problem.driver.add_recorder(printer)
-    problem.final_setup()  # the driver knows its design variables from here on
+    counts = []  # (solves, swarm searches) of each problem's trajectory before its run
+    printer = DriverProgress(progress, lambda: sum(
+        trajectory.solves - solves for trajectory, solves, _ in counts)) \
+        if progress is not None else None
+
+    def problem_of(study):
+        problem = build_problem(study, recorder)
+        trajectory = problem.model.vehicle.trajectory
+        counts.append((trajectory, trajectory.solves, trajectory.swarm_searches))
+        if printer is not None:
+            problem.driver.add_recorder(printer)
+        problem.final_setup()  # the driver knows its design variables from here on
+        return problem
+
+    problem = problem_of(study)
     if start:
         set_design(problem, start)
     started = time.perf_counter()
@@ -357,9 +367,12 @@ def run_study(study, out=None, start=None, progress=None):
         outcome = optimise(problem, printer)
     else:
         problem.run_driver()
-        result = problem.driver.result
-        outcome = Outcome(check_optimality(problem), 1, bool(result.success),
-                          str(result.exit_status))
+        best = problem.driver.get_design_var_values(driver_scaling=False)
+        problem.cleanup()
+        problem = problem_of(replace(study, driver={**study.driver, "name": "SLSQP"}))
+        set_design(problem, best)
+        outcome = optimise(problem, printer)
+        outcome.runs += 1
     wall = time.perf_counter() - started
     verdict = outcome.optimality
     starts = (f"best of {len(outcome.starts)} Latin-hypercube starts "
@@ -373,5 +386,6 @@ def run_study(study, out=None, start=None, progress=None):
                                    runs=outcome.runs)
     problem.cleanup()
     return StudyResult(problem, outcome.success, message, path, wall,
-                       trajectory.solves - solves, trajectory.swarm_searches - searches,
+                       sum(t.solves - solves for t, solves, _ in counts),
+                       sum(t.swarm_searches - searches for t, _, searches in counts),
                        verdict, outcome.runs, outcome.starts)

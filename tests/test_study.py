@@ -198,6 +198,20 @@ def test_same_seed_same_design():
     assert first == second
 
 
+@pytest.mark.parametrize("driver", [
+    {"name": "differential_evolution", "pop_size": 6, "max_gen": 2, "seed": 5},
+    {"name": "multistart", "starts": 2, "seed": 1}])
+def test_the_global_options_end_polished_at_the_gradient_optimum(optimised, driver):
+    # Each global search is followed by the SLSQP polish and the same first-order check;
+    # on the default study it finds the gradient optimum (or better, which would then
+    # become the reference of the benchmark).
+    study, reference, _ = optimised
+    result = run_study(replace(study, driver=driver, recording=None))
+    assert result.success and result.runs >= 2
+    assert result.problem.get_val("lift_off_mass")[0] <= reference.problem.get_val(
+        "lift_off_mass")[0] * (1.0 + 2e-3)
+
+
 _GOOD = STUDY.read_text()
 
 
