@@ -35,7 +35,7 @@ def _sweep(args):
     result = run_sweep(study, vary, lhs=lhs, seed=seed,
                        workers=args.workers, scheduler=args.scheduler, out=args.out,
                        resume=args.resume, mode="analysis" if args.analysis else "optimize",
-                       progress=not args.quiet)
+                       continuation=not args.no_continuation, progress=not args.quiet)
     print(summary_table(result))
 
 
@@ -61,8 +61,11 @@ def register(commands):
                         help="Dask distributed scheduler, e.g. tcp://host:8786")
     sweep.add_argument("--out", required=True, metavar="SWEEP.h5", help="the sweep file")
     sweep.add_argument("--resume", action="store_true",
-                       help="run only the points missing from --out")
+                       help="run only what --out lacks, in whichever pass it stopped")
     sweep.add_argument("--analysis", action="store_true",
                        help="run each point's model once instead of optimising")
+    sweep.add_argument("--no-continuation", action="store_true",
+                       help="optimise each point from the study's start only, not also "
+                            "from its neighbours' optima")
     sweep.add_argument("--quiet", action="store_true", help="no progress bar")
     sweep.set_defaults(run=_sweep)

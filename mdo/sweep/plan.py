@@ -123,6 +123,7 @@ class Plan:
     points: list  # per point: {key: value}
     seeds: list
     texts: list  # study file of each point
+    grid: list | None = None  # per point of a grid: the position of its value on each key
 
 
 def make_plan(text, vary, lhs=None, seed=0):
@@ -134,7 +135,9 @@ def make_plan(text, vary, lhs=None, seed=0):
     if lhs is None:
         points = [dict(zip((v.key for v in values), combo))
                   for combo in itertools.product(*(v.values for v in values))]
+        grid = list(itertools.product(*(range(len(v.values)) for v in values)))
     else:
+        grid = None
         if isinstance(lhs, bool) or not isinstance(lhs, (int, np.integer)) or lhs < 1:
             raise ValueError(f"--lhs {lhs!r} must be a positive integer")
         flat = [v.key for v in values if v.low is None or v.low == v.high]
@@ -160,4 +163,4 @@ def make_plan(text, vary, lhs=None, seed=0):
         except ValueError as error:
             where = ", ".join(f"{k}={v}" for k, v in point.items())
             raise ValueError(f"sweep point {index} ({where}): {error}") from None
-    return Plan([v.key for v in values], points, seeds, texts)
+    return Plan([v.key for v in values], points, seeds, texts, grid)

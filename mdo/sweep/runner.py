@@ -1,13 +1,17 @@
-"""Run a sweep: the points of a plan on a concurrent.futures executor, each written to
-the sweep file by this (the coordinating) process as it completes.
+"""Run a sweep: the points of a plan in passes (see mdo.sweep.continuation) on a
+concurrent.futures executor, each run written to the sweep file by this (the
+coordinating) process as it completes.
 
-The executor is chosen, not written: in this process when workers = 1 (points in turn),
+The executor is chosen, not written: in this process when workers = 1 (runs in turn),
 a local ProcessPoolExecutor for workers > 1, or Dask distributed's executor for a
-`dask.distributed.Client` (or a scheduler address). A point's result depends on its
-study text and seed only, so it does not depend on the executor or the order.
+`dask.distributed.Client` (or a scheduler address). A run's result depends on its study
+text (with its seed) and its start only, and a pass on the results of the passes before
+it only: so the same study, plan and seed give the same numbers whatever the executor,
+the number of workers, the order of completion, or an interruption and resume.
 """
 
 import concurrent.futures
+import contextlib
 import multiprocessing
 import os
 import sys
@@ -15,16 +19,18 @@ import time
 from dataclasses import dataclass
 
 from mdo.study import parse_study
+from mdo.sweep.continuation import MAX_PASSES, OWN, choose, kept_after, neighbours, restarts
 from mdo.sweep.plan import make_plan
 from mdo.sweep.point import MODES, run_point
-from mdo.sweep.sweep_file import finish, open_sweep, read_points, write_point
+from mdo.sweep.sweep_file import (finish, open_sweep, read_points, read_runs, run_record,
+                                  write_point, write_run)
 
 
 class Progress:
     """A one-line progress bar on a stream: count, rate and time left."""
 
-    def __init__(self, total, done=0, stream=None, width=24):
-        self.total, self.done, self.width = total, done, width
+    def __init__(self, total, done=0, label="points", stream=None, width=24):
+        self.total, self.done, self.label, self.width = total, done, label, width
         self.stream = stream if stream is not None else sys.stderr
         self.started, self.first = time.perf_counter(), done
 
@@ -37,10 +43,10 @@ class Progress:
         filled = int(self.width * self.done / max(self.total, 1))
         eta = f"{left // 60:.0f}m{left % 60:02.0f}s" if left == left else "--"
         return (f"[{'#' * filled}{'.' * (self.width - filled)}] {self.done}/{self.total} "
-                f"points  {rate:.2f}/min  left {eta}")
+                f"{self.label}  {rate:.2f}/min  left {eta}")
 
     def update(self, count=1):
-        """Count finished points and redraw."""
+        """Count finished runs and redraw."""
         self.done += count
         end = "\n" if self.done >= self.total or not self.stream.isatty() else ""
         print(f"\r{self.line()}", end=end, file=self.stream, flush=True)
@@ -48,12 +54,14 @@ class Progress:
 
 @dataclass
 class SweepResult:
-    """The sweep file and its points (see mdo.sweep.sweep_file.read_points)."""
+    """The sweep file, its points and every run of every pass (see
+    mdo.sweep.sweep_file.read_points and read_runs)."""
 
     path: str
     points: list
     message: str
     wall_time: float
+    runs: list
 
 
 def _study_text(study):
@@ -82,65 +90,103 @@ def _executor(workers, client, scheduler):
         workers, mp_context=multiprocessing.get_context("spawn")), None
 
 
+def _each(executor, function, calls):
+    """Yield (key, function(*args)) for each key: args of calls, in this process or on the
+    executor, in the order they complete."""
+    if executor is None:
+        for key, args in calls.items():
+            yield key, function(*args)
+        return
+    futures = {executor.submit(function, *args): key for key, args in calls.items()}
+    try:
+        for future in concurrent.futures.as_completed(futures):
+            yield futures[future], future.result()
+    except BaseException:
+        for future in futures:
+            future.cancel()
+        raise
+
+
+def _pass(number, plan, mode, near, runs, executor, out, progress):
+    """Run what pass number lacks of its runs, append them to runs and write them (and
+    each point result they improve) to out; False when the pass has nothing to run."""
+    kept = kept_after(runs, number - 1)
+    tasks = ([(index, OWN) for index in range(len(plan.points))] if number == 0
+             else restarts(near, kept, number))
+    done = {(run["index"], run["start"]) for run in runs if run["pass"] == number}
+    calls = {(index, start): (index, plan.texts[index], mode,
+                              None if start == OWN else kept[start]["design"])
+             for index, start in tasks if (index, start) not in done}
+    bar = Progress(len(tasks), len(tasks) - len(calls), "points" if number == 0
+                   else f"restarts of pass {number}") if progress and tasks else None
+    for (index, start), result in _each(executor, run_point, calls):
+        run = run_record(result, number, start)
+        runs.append(run)
+        mine = [other for other in runs if other["pass"] == number and other["index"] == index]
+        if choose(kept.get(index), mine) is run:
+            write_point(out, result, plan.points[index], plan.seeds[index], plan.texts[index],
+                        run)
+        write_run(out, run)
+        if bar is not None:
+            bar.update()
+    return bool(tasks)
+
+
 def run_sweep(study, vary, lhs=None, seed=0, workers=1, client=None, scheduler=None,
-              out="sweep.h5", resume=False, mode="optimize", progress=True):
+              out="sweep.h5", resume=False, mode="optimize", continuation=True,
+              progress=True):
     """Sweep study (path or text) over vary ({key: values} or ["KEY=VALUES"]), a full grid,
-    or lhs Latin-hypercube points of the ranges; write every point to out. resume=True
-    runs only the points missing from out (same study, vary, lhs, seed and mode)."""
+    or lhs Latin-hypercube points of the ranges; write every point to out. continuation:
+    restart each optimisation from its neighbours' optima too, keeping the better (see
+    mdo.sweep.continuation; an analysis has none). resume=True runs only what out lacks
+    (same study, vary, lhs, seed, mode and continuation)."""
     if mode not in MODES:
         raise ValueError(f"mode {mode!r} is not known; allowed: {', '.join(MODES)}")
+    if not isinstance(continuation, bool):
+        raise ValueError(f"continuation = {continuation!r} must be True or False")
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise ValueError(f"--workers {workers!r} must be a positive integer")
+        raise ValueError(f"workers = {workers!r} must be a positive integer")
     if client is not None and scheduler is not None:
         raise ValueError("give a Dask client or a scheduler address, not both")
     text, name = _study_text(study)
     name = parse_study(text, name).name
     plan = make_plan(text, vary, lhs, seed)
+    passes = MAX_PASSES if continuation and mode == "optimize" else 0
+    near = neighbours(plan)
     started = time.perf_counter()
-    done = open_sweep(out, text, name, plan, mode, seed, lhs, resume)
-    todo = [index for index in range(len(plan.points)) if index not in done]
-    bar = Progress(len(plan.points), len(done)) if progress else None
-
-    def record(result):
-        index = result.index
-        write_point(out, result, plan.points[index], plan.seeds[index], plan.texts[index])
-        if bar is not None:
-            bar.update()
+    runs = open_sweep(out, text, name, plan, mode, seed, lhs, passes, resume)
 
     executor, owned = _executor(workers, client, scheduler)
     try:
-        if executor is None:
-            for index in todo:
-                record(run_point(index, plan.texts[index], mode))
-        else:
-            with executor:
-                futures = [executor.submit(run_point, index, plan.texts[index], mode)
-                           for index in todo]
-                try:
-                    for future in concurrent.futures.as_completed(futures):
-                        record(future.result())
-                except BaseException:
-                    for future in futures:
-                        future.cancel()
-                    raise
+        with executor or contextlib.nullcontext():
+            for number in range(passes + 1):
+                if not _pass(number, plan, mode, near, runs, executor, out, progress):
+                    break  # the pass before changed no point
     finally:
         if owned is not None:
             owned.close()
     message = finish(out)
-    return SweepResult(str(out), read_points(out), message, time.perf_counter() - started)
+    return SweepResult(str(out), read_points(out), message, time.perf_counter() - started,
+                       read_runs(out))
+
+
+def _start(row):
+    """Where the kept result of a point started: own, or a neighbour and the pass."""
+    return "own" if row["start"] == OWN else f"point {row['start']} (pass {row['pass']})"
 
 
 def summary_table(result):
-    """The points as a text table: swept values, status, objective, times, reason."""
+    """The points as a text table: swept values, status, objective, start, times, reason."""
     keys = list(result.points[0]["inputs"]) if result.points else []
     head = "  ".join([f"{'point':>5}"] + [f"{key:>22}" for key in keys]
-                     + [f"{'status':10}", f"{'objective':>12}", f"{'time s':>7}", "reason"])
+                     + [f"{'status':10}", f"{'objective':>12}", f"{'start':18}",
+                        f"{'time s':>7}", "reason"])
     lines = [head]
     for row in result.points:
         values = [f"{row['inputs'][key]:>22.6g}" if isinstance(row["inputs"][key], float)
                   else f"{row['inputs'][key]!s:>22}" for key in keys]
         lines.append("  ".join([f"{row['index']:5d}"] + values + [
-            f"{row['status']:10}", f"{row['objective']:12.6g}", f"{row['wall_time']:7.1f}",
-            row["reason"]]).rstrip())
+            f"{row['status']:10}", f"{row['objective']:12.6g}", f"{_start(row):18}",
+            f"{row['wall_time']:7.1f}", row["reason"]]).rstrip())
     lines.append(f"{result.message}; {result.wall_time:.1f} s; file {result.path}")
     return "\n".join(lines)

@@ -1,28 +1,39 @@
 """The sweep file: one HDF5 file per sweep, written by the coordinating process only.
 
-It is also an HDF5Recorder case file whose cases are the points (the chosen case of each
-point that produced one), so HDF5CaseReader, `mdo cases` and `mdo show` read it as is::
+It is also an HDF5Recorder case file whose cases are the points (the case each point
+keeps, for the points that produced one), so HDF5CaseReader, `mdo cases` and `mdo show`
+read it as is::
 
     /                      attrs: format = "lv-mdo-cases", format_version, created,
-                           kind = "sweep", sweep_version = 1, success, message (set when
+                           kind = "sweep", sweep_version = 2, success, message (set when
                            the sweep ends: whether every point is optimal, and the counts)
-    /metadata/user         study (the swept study file), name, sweep (keys, mode, seed, lhs)
+    /metadata/user         study (the swept study file), name, sweep (keys, mode, seed,
+                           lhs, points, seeds, continuation_passes (0: off),
+                           continuation_improvement)
     /metadata/versions, variables, design_vars, constraints, objectives
                            as in a case file, copied from the first point that ran
-    /cases/<index:06d>     the chosen case of point index (outputs, inputs, extras with the
+    /cases/<index:06d>     the kept case of point index (outputs, inputs, extras with the
                            trajectory); attrs as in a case file, name = "point <index>",
                            counter = index
-    /points/<index:06d>    attrs: index, status, reason, wall_time, solve_time, seed,
-                           objective, max_violation, driver_message, worker_pid,
-                           complete (written last)
+    /points/<index:06d>    the result point index keeps; attrs: index, status, reason,
+                           wall_time, solve_time, seed, objective, max_violation,
+                           driver_message, worker_pid, pass and start (the run it came
+                           from: -1 = the study's own start, else the neighbour whose
+                           optimum it started from), complete (written last)
         inputs/<key>       the swept values of the point
         study              the point's study file (string)
         history/objective, history/max_violation
-                           per driver iteration
+                           per driver iteration of that run
+    /runs/<pass>/<index:06d>.<start:06d or "own">
+                           every run of every pass (see mdo.sweep.continuation), kept or
+                           not; attrs: pass, index, start, status, reason, objective,
+                           max_violation, wall_time, solve_time, worker_pid, complete
+        design/<name>      its final design variables (driver units; none if failed)
 
-The file is opened for each point and closed after it (which flushes it); a point is
-written whole and marked complete last (its case too), so a sweep killed at any moment
-leaves a readable file, and a resumed sweep rewrites any partly written point.
+The file is opened for each write and closed after it (which flushes it). A run's point
+(when kept) is written whole and marked complete before its run, and a run is complete
+last: so a sweep killed at any moment leaves a readable file, and a resumed sweep reruns
+every run without a complete record, rewriting any partly written point.
 """
 
 import io
@@ -34,10 +45,13 @@ import numpy as np
 
 from mdo.recording.hdf5_recorder import FORMAT, FORMAT_VERSION, package_versions, write_value
 from mdo.recording.reader import read_value
+from mdo.sweep.continuation import IMPROVEMENT, OWN
 
-SWEEP_VERSION = 1
+SWEEP_VERSION = 2
 _POINT_ATTRS = ("index", "status", "reason", "wall_time", "solve_time", "seed", "objective",
                 "max_violation", "driver_message", "worker_pid")
+_RUN_ATTRS = ("pass", "index", "start", "status", "reason", "objective", "max_violation",
+              "wall_time", "solve_time", "worker_pid")
 
 
 def is_sweep(path):
@@ -49,16 +63,18 @@ def is_sweep(path):
         return False
 
 
-def _description(study_text, plan, mode, seed, lhs):
+def _description(plan, mode, seed, lhs, passes):
     return {"keys": list(plan.keys), "mode": mode, "seed": int(seed),
             "lhs": -1 if lhs is None else int(lhs),
-            "points": json.dumps(plan.points), "seeds": list(plan.seeds)}
+            "points": json.dumps(plan.points), "seeds": list(plan.seeds),
+            "continuation_passes": int(passes), "continuation_improvement": IMPROVEMENT}
 
 
-def open_sweep(path, study_text, name, plan, mode, seed, lhs, resume):
+def open_sweep(path, study_text, name, plan, mode, seed, lhs, passes, resume):
     """Create the sweep file (resume=False) or check that it holds this very sweep
-    (resume=True); returns the indices of the complete points."""
-    sweep = _description(study_text, plan, mode, seed, lhs)
+    (resume=True, then with passes the continuation passes allowed); returns its
+    complete runs (read_runs)."""
+    sweep = _description(plan, mode, seed, lhs, passes)
     if not resume:
         with h5py.File(path, "w") as file:
             file.attrs.update(format=FORMAT, format_version=FORMAT_VERSION, kind="sweep",
@@ -68,30 +84,29 @@ def open_sweep(path, study_text, name, plan, mode, seed, lhs, resume):
             for key, value in {"study": study_text, "name": name, "sweep": sweep}.items():
                 write_value(user, key, value)
             file.create_group("metadata/versions").attrs.update(package_versions())
-            file.create_group("cases")
-            file.create_group("points")
-        return set()
+            for group in ("cases", "points", "runs"):
+                file.create_group(group)
+        return []
     if not is_sweep(path):
-        raise ValueError(f"--resume: {path} is not a sweep file")
+        raise ValueError(f"resume: {path} is not a sweep file")
     with h5py.File(path, "r", locking=False) as file:
         stored = read_value(file["metadata/user"])
-        done = {int(group.attrs["index"]) for group in file["points"].values()
-                if group.attrs.get("complete", False)}
     same = stored["study"] == study_text and {
         key: np.asarray(value).tolist() for key, value in stored["sweep"].items()} == {
         key: np.asarray(value).tolist() for key, value in sweep.items()}
     if not same:
-        raise ValueError(f"--resume: {path} holds another sweep (study, --vary, --lhs, "
-                         "--seed or mode differ)")
-    return done
+        raise ValueError(f"resume: {path} holds another sweep (study, vary, lhs, seed, "
+                         "mode or continuation differ)")
+    return read_runs(path)
 
 
-def write_point(path, result, point, seed, text):
-    """Write one PointResult (and its case) whole, marking both complete last."""
+def write_point(path, result, point, seed, text, run):
+    """Write the PointResult of run (a run_record) as what its point keeps, whole (its case
+    too), marking both complete last."""
     key = f"{result.index:06d}"
     with h5py.File(path, "a") as file:
         for group in ("points", "cases"):
-            if key in file[group]:  # left partly written by a killed sweep
+            if key in file[group]:  # the result kept before, or left partly written
                 del file[f"{group}/{key}"]
         group = file["points"].create_group(key)
         write_value(group, "inputs", dict(point))
@@ -111,11 +126,55 @@ def write_point(path, result, point, seed, text):
                   "wall_time": result.wall_time, "solve_time": result.solve_time,
                   "seed": seed, "objective": result.objective,
                   "max_violation": result.max_violation,
-                  "driver_message": result.driver_message, "worker_pid": result.pid}
+                  "driver_message": result.driver_message, "worker_pid": result.pid,
+                  "pass": run["pass"], "start": run["start"]}
         group.attrs.update(values)
         if case is not None:
             case.attrs["complete"] = True
         group.attrs["complete"] = True
+
+
+def run_record(result, number, start):
+    """The record of a PointResult run in pass number from start (OWN or a neighbour's
+    index), as read_runs gives it."""
+    return {"pass": number, "index": result.index, "start": start, "status": result.status,
+            "reason": result.reason, "objective": result.objective,
+            "max_violation": result.max_violation, "wall_time": result.wall_time,
+            "solve_time": result.solve_time, "worker_pid": result.pid,
+            "design": {name: np.asarray(value) for name, value in result.design.items()}}
+
+
+def _run_key(run):
+    start = "own" if run["start"] == OWN else f"{run['start']:06d}"
+    return f"{run['pass']}/{run['index']:06d}.{start}"
+
+
+def write_run(path, run):
+    """Write a run_record whole, marking it complete last."""
+    with h5py.File(path, "a") as file:
+        key = _run_key(run)
+        if key in file["runs"]:  # left partly written by a killed sweep
+            del file[f"runs/{key}"]
+        group = file["runs"].create_group(key)
+        write_value(group, "design", run["design"])
+        group.attrs.update({name: run[name] for name in _RUN_ATTRS})
+        group.attrs["complete"] = True
+
+
+def read_runs(path):
+    """The complete runs of a sweep file, by pass, point and start."""
+    runs = []
+    with h5py.File(path, "r", locking=False) as file:
+        for folder in file["runs"].values():
+            for group in folder.values():
+                if not group.attrs.get("complete", False):
+                    continue
+                run = {name: group.attrs[name] for name in _RUN_ATTRS}
+                run = {name: value.item() if isinstance(value, np.generic) else value
+                       for name, value in run.items()}
+                run["design"] = read_value(group["design"])
+                runs.append(run)
+    return sorted(runs, key=lambda run: (run["pass"], run["index"], run["start"]))
 
 
 def finish(path):
@@ -125,19 +184,27 @@ def finish(path):
     for row in points:
         counts[row["status"]] = counts.get(row["status"], 0) + 1
     message = f"{len(points)} points: " + ", ".join(f"{n} {s}" for s, n in sorted(counts.items()))
+    passes = max((run["pass"] for run in read_runs(path)), default=0)
+    if passes:
+        improved = sum(row["start"] != OWN for row in points)
+        message += f"; continuation: {improved} improved in {passes} pass(es)"
     with h5py.File(path, "a") as file:
         file.attrs.update(success=counts.get("optimal", 0) == len(points), message=message)
     return message
 
 
 def read_points(path):
-    """The complete points of a sweep file, by index: their attributes, inputs and history."""
+    """The complete points of a sweep file, by index: their attributes, inputs and history
+    (pass and start too; a version-1 file, before continuation, reads as pass 0 from the
+    own start)."""
     rows = []
     with h5py.File(path, "r", locking=False) as file:
         for group in file["points"].values():
             if not group.attrs.get("complete", False):
                 continue
             row = {name: group.attrs[name] for name in _POINT_ATTRS}
+            row.update({"pass": group.attrs.get("pass", 0),
+                        "start": group.attrs.get("start", OWN)})
             row = {name: value.item() if isinstance(value, np.generic) else value
                    for name, value in row.items()}
             row["inputs"] = read_value(group["inputs"])
