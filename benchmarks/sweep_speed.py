@@ -1,11 +1,11 @@
 """Sweep throughput: points per minute with one and two local workers, the overhead per
 point outside the optimisation, and the size of the sweep file per point.
 
-The study is the default launcher with SLSQP stopped after twenty iterations (a full
-optimisation takes about 25-40 s; the overhead does not depend on it) and the acceleration
-limit relaxed to 12 g, swept over six payloads. One worker runs the points in this
-process; two workers are a spawned process pool, so their time includes starting it.
-Overhead = sweep wall time per point (one worker) minus the driver's own time.
+The study is the default launcher (each point a checked optimisation, about 6 s), swept
+over six payloads without continuation, so that every point is one optimisation. One
+worker runs the points in this process; two workers are a spawned process pool, so their
+time includes starting it. Overhead = sweep wall time per point (one worker) minus the
+optimisation's own time.
 """
 
 import os
@@ -21,14 +21,13 @@ VARY = {"mission.payload_mass": "200:700:6"}
 
 def main():
     text = (ROOT / "studies/small_launcher.toml").read_text()
-    text = text.replace("maxiter = 150", "maxiter = 20").replace(
-        "max_axial_acceleration = { upper = 8.0 }", "max_axial_acceleration = { upper = 12.0 }")
     with tempfile.TemporaryDirectory() as folder:
         rates = {}
         for workers in (1, 2):
             out = os.path.join(folder, f"w{workers}.h5")
             started = time.perf_counter()
-            result = run_sweep(text, VARY, workers=workers, out=out, progress=False)
+            result = run_sweep(text, VARY, workers=workers, out=out, progress=False,
+                               continuation=False)
             wall = time.perf_counter() - started
             points = len(result.points)
             rates[workers] = points / wall * 60.0

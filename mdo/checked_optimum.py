@@ -13,9 +13,13 @@ the design box and keeps the best: the global option, in the spirit of the sourc
 thesis's genetic algorithm, with the gradient polish built in.
 """
 
+import contextlib
+import io
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
+from openmdao.utils.om_warnings import DerivativesWarning
 from scipy.stats import qmc
 
 from mdo.optimality import FEASIBILITY_TOLERANCE, check_optimality
@@ -44,8 +48,9 @@ class Outcome:
 
 
 def _objective(problem):
-    driver = problem.driver
-    return float(np.ravel(next(iter(driver.get_objective_values().values())))[0])
+    """The objective in its own units (not the driver's scaled value)."""
+    values = problem.driver.get_objective_values(driver_scaling=False)
+    return float(np.ravel(next(iter(values.values())))[0])
 
 
 def _design(problem):
@@ -77,9 +82,15 @@ def _better(a, b):
 
 
 def _run(problem, progress):
+    """One driver run; what the driver prints is kept from stdout (its verdict is in the
+    result), and so is OpenMDAO's warning that some totals are zero, which is by design
+    at a vehicle with no trajectory at all (its trajectory derivatives are zero)."""
     if progress is not None:
         progress.run += 1
-    problem.run_driver()
+    with contextlib.redirect_stdout(io.StringIO()), warnings.catch_warnings():
+        warnings.filterwarnings("ignore", category=DerivativesWarning,
+                                message=".*(cannot be impacted|have no impact)")
+        problem.run_driver()
     _at_result(problem)
     result = problem.driver.result
     return (bool(result is not None and result.success),

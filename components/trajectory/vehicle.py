@@ -1,7 +1,7 @@
 """The fixed vehicle, mission and flight plan a trajectory solve works on, checked on creation."""
 
 from dataclasses import dataclass, field
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 from scipy.interpolate import PchipInterpolator
@@ -75,21 +75,34 @@ class Vehicle:
 
     @cached_property
     def _drag_spline(self):
-        """The monotone cubic (PCHIP) through the Cd table, built once per vehicle."""
-        return PchipInterpolator(self.mach, self.cd) if self.mach.size >= 2 else None
+        """(PCHIP through the Cd table, its slopes at the table's Mach numbers), or None
+        for a one-value table; shared by vehicles with the same table (`_drag_table`)."""
+        if np.size(self.mach) < 2:
+            return None
+        return _drag_table(np.asarray(self.mach, dtype=float).tobytes(),
+                           np.asarray(self.cd, dtype=float).tobytes())
 
     def drag_slopes(self):
         """dCd/dM at the table's Mach numbers: the slopes of the monotone cubic (PCHIP)
         through the table, so Cd(M) is smooth (C1) and never overshoots the data."""
         if self._drag_spline is None:
             return np.zeros(self.mach.size)
-        return self._drag_spline.derivative()(self.mach)
+        return self._drag_spline[1]
 
     def drag_coefficient(self, mach):
         """Cd at the given Mach numbers (PCHIP in the table, constant beyond its ends)."""
         if self._drag_spline is None:
             return np.full(np.shape(mach), self.cd[0])
-        return self._drag_spline(np.clip(mach, self.mach[0], self.mach[-1]))
+        return self._drag_spline[0](np.clip(mach, self.mach[0], self.mach[-1]))
+
+
+@lru_cache(maxsize=64)
+def _drag_table(mach, cd):
+    """PCHIP of a Cd table (arrays as bytes, so that it can be cached) and its slopes:
+    the perturbed vehicles of a derivative mostly share their drag table."""
+    mach, cd = np.frombuffer(mach), np.frombuffer(cd)
+    spline = PchipInterpolator(mach, cd)
+    return spline, spline.derivative()(mach)
 
 
 @dataclass(frozen=True)
