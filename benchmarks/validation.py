@@ -1,11 +1,9 @@
 """Validation errors of every discipline model against its independent source.
 
 Run: python -m benchmarks.validation
-Sources are named in the comment lines of the files in tests/data and in the tests.
+Sources are named in the comment lines of the files in components/data/validation and
+in the tests.
 """
-
-import csv
-from pathlib import Path
 
 import numpy as np
 
@@ -13,19 +11,13 @@ from components.aerodynamics import drag_coefficient
 from components.atmosphere import atmosphere
 from components.propulsion import engine_mass, engine_performance
 from components.thermochemistry import ideal_performance, read_table
+from components.validation_data import read_rows
 
-DATA = Path(__file__).resolve().parent.parent / "tests" / "data"
-
-
-def read_csv(name):
-    """Rows of a CSV file in tests/data, skipping # comments."""
-    with open(DATA / name) as stream:
-        return list(csv.DictReader(line for line in stream if not line.startswith("#")))
 
 
 def atmosphere_errors():
     print("\nAtmosphere vs the 1976 standard's tables: relative error of density (pressure)")
-    for row in read_csv("ussa1976.csv"):
+    for row in read_rows("ussa1976.csv"):
         z = float(row["altitude_m"])
         state = atmosphere(z)
         rho = state.density / float(row["density_kgm3"]) - 1
@@ -49,7 +41,7 @@ def cea_errors():
 
 def engine_errors():
     print("\nReal engines: delivered Isp and Akin engine mass vs published")
-    for row in read_csv("real_engines.csv"):
+    for row in read_rows("real_engines.csv"):
         cells = [row[k] for k in ("chamber_pressure_pa", "mixture_ratio", "expansion_ratio")]
         if not all(cells):
             continue
@@ -68,8 +60,8 @@ def engine_errors():
 def stage_errors():
     """Structural ratio of real stages predicted from propellant, diameter and engines.
 
-    The engines enter with their published dry mass (see benchmarks.real_stages)."""
-    from benchmarks.real_stages import real_stage_results
+    The engines enter with their published dry mass (see mdo.real_stages)."""
+    from mdo.real_stages import real_stage_results
 
     print("\nReal stages: structural ratio inert/(inert+propellant), model vs published"
           " (engine masses: published dry masses)")
@@ -90,7 +82,7 @@ def stage_errors():
 
 def drag_errors():
     print("\nCd(Mach) vs the M-V curve (cone nose of fineness 1.5 assumed)")
-    rows = read_csv("launcher_cd_mach.csv")
+    rows = read_rows("launcher_cd_mach.csv")
     mach = np.array([float(row["mach"]) for row in rows])
     published = np.array([float(row["cd"]) for row in rows])
     model = drag_coefficient(mach, 2.5, 30.8, 1.5, "cone")

@@ -52,7 +52,7 @@ heat exchangers, not helium; the model books helium bottles for them all the sam
 Validation (benchmarks.validation.stage_errors, tests/test_mass_budget.py) and what it
 showed about the items, checked one by one on the big stages:
   * engines: the Akin engine MER is 15-41 % light on the F-1, J-2 and RD-180, so the
-    validation feeds each stage its engine's published dry mass (tests/data/real_engines.csv);
+    validation feeds each stage its engine's published dry mass (components/data/validation/real_engines.csv);
   * tanks: Akin's 12.16 kg/m^3 already puts ~9 mm of aluminium-equivalent wall on the 10 m
     S-IC LOX tank, more than hoop stress at 3 bar plus a 1.2 g, 19 m LOX head, or compressive
     yield under the ~30 MN stack load, needs; tank walls are not why the boosters are light;

@@ -21,7 +21,8 @@ import openmdao.api as om
 from components.propulsion import STANDARD_GRAVITY
 from components.trajectory.vehicle import FlightPlan, Mission
 from mdo.checked_optimum import multistart, optimise, set_design
-from mdo.launch_vehicle import SIZINGS, STAGE_INPUTS, LaunchVehicle, StageSpec
+from mdo.launch_vehicle import DEFAULT_SIZING, SIZINGS, LaunchVehicle
+from mdo.stage import STAGE_INPUTS, StageSpec
 from mdo.progress import DriverProgress
 from mdo.recording import HDF5Recorder
 
@@ -84,14 +85,13 @@ class Study:
     recording: str | None = None
 
 
-def _table(data, key, allowed, where=""):
+def _table(data, key, allowed):
     table = data.get(key, {})
     if not isinstance(table, dict):
-        raise ValueError(f"{where}{key} must be a table")
+        raise ValueError(f"{key} must be a table")
     for name in table:
         if name not in allowed:
-            raise ValueError(f"unknown key {where}{key}.{name}; allowed: "
-                             + ", ".join(sorted(allowed)))
+            raise ValueError(f"unknown key {key}.{name}; allowed: " + ", ".join(sorted(allowed)))
     return table
 
 
@@ -126,70 +126,93 @@ _RANGES = {"propellant_mass": (1.0, 1e8), "chamber_pressure": (0.5e6, 30e6),
            "diameter": (0.1, 20.0), "mixture_ratio": (0.5, 10.0)}
 
 
-def parse_study(text, name="study"):
-    """Study from the text of a study file."""
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as error:
-        raise ValueError(f"study file {name} is not valid TOML: {error}") from None
-    for key in data:
-        if key not in _TOP:
-            raise ValueError(f"unknown key {key}; allowed: " + ", ".join(sorted(_TOP)))
-    for key in ("mission", "stage"):
-        if key not in data:
-            raise ValueError(f"missing [{key}]" if key == "mission" else "missing [[stage]]")
-    mission_table = _table(data, "mission", _MISSION)
-    for key in ("payload_mass", "orbit_altitude"):
-        if key not in mission_table:
-            raise ValueError(f"missing key mission.{key}")
-    earth_rotation = mission_table.get("earth_rotation", False)
-    if not isinstance(earth_rotation, bool):
-        raise ValueError(f"mission.earth_rotation = {earth_rotation!r} must be true or false")
-    mission = Mission(_number("mission.orbit_altitude", mission_table["orbit_altitude"]),
-                      _number("mission.latitude", mission_table.get("latitude", 0.0), -90, 90),
-                      earth_rotation)
-    vehicle = _table(data, "vehicle", _VEHICLE)
-    sizing = vehicle.get("sizing", "sized")
-    if sizing not in SIZINGS:
-        raise ValueError(f"vehicle.sizing = {sizing!r} is not known; allowed: "
-                         + ", ".join(SIZINGS))
-    trajectory = _table(data, "trajectory", _TRAJECTORY)
-    coast = trajectory.get("coast", False)
-    if not isinstance(coast, bool):
-        raise ValueError(f"trajectory.coast = {coast!r} must be true or false")
+MAX_PAYLOAD = 1.0e6  # kg: ten times any payload ever launched (Saturn V: 140 t to LEO)
 
-    stages_data = data["stage"]
-    if not isinstance(stages_data, list) or len(stages_data) < 2:
-        raise ValueError("a study needs two or more [[stage]] tables")
-    specs, inputs = [], []
-    for i, table in enumerate(stages_data):
-        where = f"stage[{i + 1}]"
-        for key in table:
-            if key not in _STAGE:
-                raise ValueError(f"unknown key {where}.{key}; allowed: "
-                                 + ", ".join(sorted(_STAGE)))
-        spec = StageSpec(table.get("propellant", "lox_rp1"), table.get("num_engines", 1),
-                         table.get("cycle", "gas_generator"),
-                         table.get("tvc_actuation", "hydraulic"))
-        specs.append(spec)
-        quantities = {}
-        for key in DESIGN_QUANTITIES:
-            last_sized = key == "propellant_mass" and i == len(stages_data) - 1 \
-                and sizing == "sized"
-            if last_sized:  # sized by the trajectory: a number here is the first guess
-                if isinstance(table.get(key), dict):
-                    raise ValueError(f"{where}.propellant_mass is sized by the trajectory "
-                                     "(vehicle.sizing = 'sized'): give a first guess, not bounds")
-                quantities[key] = _quantity(f"{where}.{key}", table.get(key, 0.0), 0.0, 1e8)
-                continue
-            if key not in table:
-                if key == "mixture_ratio":
-                    quantities[key] = Quantity(STAGE_INPUTS[key][1])
-                    continue
-                raise ValueError(f"missing key {where}.{key}")
+
+def _flag(where, value):
+    if not isinstance(value, bool):
+        raise ValueError(f"{where} = {value!r} must be true or false")
+    return value
+
+
+def _choice(where, value, allowed):
+    if value not in allowed:
+        raise ValueError(f"{where} = {value!r} is not known; allowed: " + ", ".join(allowed))
+    return value
+
+
+def _required(table, where, keys):
+    for key in keys:
+        if key not in table:
+            raise ValueError(f"missing key {where}.{key}")
+
+
+def _mission(data):
+    """(Mission, payload mass) of the [mission] table."""
+    table = _table(data, "mission", _MISSION)
+    _required(table, "mission", ("payload_mass", "orbit_altitude"))
+    mission = Mission(_number("mission.orbit_altitude", table["orbit_altitude"]),
+                      _number("mission.latitude", table.get("latitude", 0.0), -90, 90),
+                      _flag("mission.earth_rotation", table.get("earth_rotation", False)))
+    return mission, _number("mission.payload_mass", table["payload_mass"], 0.0, MAX_PAYLOAD)
+
+
+def _vehicle(data):
+    """The [vehicle] table: sizing, reserve, nose and fairing, checked."""
+    table = _table(data, "vehicle", _VEHICLE)
+    return {"sizing": _choice("vehicle.sizing", table.get("sizing", DEFAULT_SIZING), SIZINGS),
+            "reserve": _number("vehicle.reserve", table.get("reserve", 0.02), 0.0, 0.5),
+            "nose_shape": table.get("nose_shape", "ogive"),
+            "nose_fineness": _number("vehicle.nose_fineness", table.get("nose_fineness", 2.0),
+                                     0.5, 10.0),
+            "fairing_length": _number("vehicle.fairing_length",
+                                      table.get("fairing_length", 3.0), 0.5, 50.0)}
+
+
+def _trajectory(data):
+    """(FlightPlan, pitch-over Quantity in deg, vertical time) of [trajectory]."""
+    table = _table(data, "trajectory", _TRAJECTORY)
+    vertical = _number("trajectory.vertical_time", table.get("vertical_time", 10.0), 0.5, 120.0)
+    coast = _flag("trajectory.coast", table.get("coast", FlightPlan.coast))
+    pitch = _quantity("trajectory.pitch_over", table.get("pitch_over", 1.0), 0.0, 45.0)
+    return FlightPlan(vertical, None, coast), pitch, vertical
+
+
+def _stage(table, where, last_sized):
+    """(StageSpec, {quantity: Quantity}) of one [[stage]] table. The last stage's
+    propellant, when sized by the trajectory, is a first guess (0: the default guess)."""
+    for key in table:
+        if key not in _STAGE:
+            raise ValueError(f"unknown key {where}.{key}; allowed: " + ", ".join(sorted(_STAGE)))
+    spec = StageSpec(table.get("propellant", "lox_rp1"), table.get("num_engines", 1),
+                     table.get("cycle", "gas_generator"), table.get("tvc_actuation", "hydraulic"))
+    quantities = {}
+    for key in DESIGN_QUANTITIES:
+        if key == "propellant_mass" and last_sized:
+            if isinstance(table.get(key), dict):
+                raise ValueError(f"{where}.propellant_mass is sized by the trajectory "
+                                 "(vehicle.sizing = 'sized'): give a first guess, not bounds")
+            quantities[key] = _quantity(f"{where}.{key}", table.get(key, 0.0), 0.0, 1e8)
+        elif key not in table and key == "mixture_ratio":
+            quantities[key] = Quantity(STAGE_INPUTS[key][1])
+        else:
+            _required(table, where, (key,))
             quantities[key] = _quantity(f"{where}.{key}", table[key], *_RANGES[key])
-        inputs.append(quantities)
+    return spec, quantities
 
+
+def _stages(data, sizing):
+    """(StageSpec tuple, per-stage quantities) of the [[stage]] tables."""
+    tables = data["stage"]
+    if not isinstance(tables, list) or len(tables) < 2:
+        raise ValueError("a study needs two or more [[stage]] tables")
+    parsed = [_stage(table, f"stage[{i + 1}]", i == len(tables) - 1 and sizing == "sized")
+              for i, table in enumerate(tables)]
+    return tuple(spec for spec, _ in parsed), [quantities for _, quantities in parsed]
+
+
+def _constraints(data, sizing):
+    """{key: {"lower"/"upper": bound}} of [constraints], in the file's units."""
     constraints = {}
     for key, bounds in _table(data, "constraints", set(CONSTRAINTS)).items():
         if not isinstance(bounds, dict) or not bounds or set(bounds) - {"lower", "upper"}:
@@ -198,38 +221,59 @@ def parse_study(text, name="study"):
     if "propellant_reserve" in constraints and sizing == "sized":
         raise ValueError("constraints.propellant_reserve applies to vehicle.sizing = 'given'; "
                          "a sized last stage carries vehicle.reserve")
+    return constraints
 
+
+_DRIVER_RANGES = {"maxiter": (1, 10000), "tol": (1e-14, 1.0), "seed": (0, 2**31),
+                  "pop_size": (4, 10000), "max_gen": (1, 10000), "starts": (1, 1000)}
+
+
+def _driver_settings(data):
+    """The [driver] table, checked."""
     driver = dict(_table(data, "driver", _DRIVER))
-    if driver.get("name", "SLSQP") not in DRIVERS:
-        raise ValueError(f"driver.name = {driver['name']!r} is not known; allowed: "
-                         + ", ".join(DRIVERS))
-    for key, (low, high) in {"maxiter": (1, 10000), "tol": (1e-14, 1.0), "seed": (0, 2**31),
-                             "pop_size": (4, 10000), "max_gen": (1, 10000),
-                             "starts": (1, 1000)}.items():
+    _choice("driver.name", driver.get("name", "SLSQP"), DRIVERS)
+    for key, (low, high) in _DRIVER_RANGES.items():
         if key in driver:
             driver[key] = _number(f"driver.{key}", driver[key], low, high)
+    return driver
+
+
+def _recording(data):
     recording = _table(data, "recording", _RECORDING).get("file")
     if recording is not None and not isinstance(recording, str):
         raise ValueError(f"recording.file = {recording!r} must be a path")
-    pitch = trajectory.get("pitch_over", 1.0)
-    return Study(
-        name=data.get("name", name) if isinstance(data.get("name", name), str) else name,
-        text=text, mission=mission,
-        payload_mass=_number("mission.payload_mass", mission_table["payload_mass"], 0.0),
-        stages=tuple(specs), stage_inputs=inputs, sizing=sizing,
-        reserve=_number("vehicle.reserve", vehicle.get("reserve", 0.02), 0.0, 0.5),
-        nose_shape=vehicle.get("nose_shape", "ogive"),
-        nose_fineness=_number("vehicle.nose_fineness", vehicle.get("nose_fineness", 2.0),
-                              0.5, 10.0),
-        fairing_length=_number("vehicle.fairing_length", vehicle.get("fairing_length", 3.0),
-                               0.5, 50.0),
-        plan=FlightPlan(_number("trajectory.vertical_time",
-                                trajectory.get("vertical_time", 10.0), 0.5, 120.0),
-                        None, coast),
-        pitch_over=_quantity("trajectory.pitch_over", pitch, 0.0, 45.0),
-        vertical_time=_number("trajectory.vertical_time", trajectory.get("vertical_time", 10.0),
-                              0.5, 120.0),
-        constraints=constraints, driver=driver, recording=recording)
+    return recording
+
+
+def _sections(text, name):
+    """The TOML tables of a study file, the top-level keys checked."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise ValueError(f"study file {name} is not valid TOML: {error}") from None
+    for key in data:
+        if key not in _TOP:
+            raise ValueError(f"unknown key {key}; allowed: " + ", ".join(sorted(_TOP)))
+    if "mission" not in data:
+        raise ValueError("missing [mission]")
+    if "stage" not in data:
+        raise ValueError("missing [[stage]]")
+    if not isinstance(data.get("name", name), str):
+        raise ValueError(f"name = {data['name']!r} must be a string")
+    return data
+
+
+def parse_study(text, name="study"):
+    """Study from the text of a study file (`name`: what to call it when it has none)."""
+    data = _sections(text, name)
+    mission, payload = _mission(data)
+    vehicle = _vehicle(data)
+    plan, pitch, vertical = _trajectory(data)
+    specs, inputs = _stages(data, vehicle["sizing"])
+    return Study(name=data.get("name", name), text=text, mission=mission, payload_mass=payload,
+                 stages=specs, stage_inputs=inputs, plan=plan, pitch_over=pitch,
+                 vertical_time=vertical, constraints=_constraints(data, vehicle["sizing"]),
+                 driver=_driver_settings(data), recording=_recording(data), **vehicle)
 
 
 def load_study(path):

@@ -1,11 +1,12 @@
 """Discipline demo: size the engines, stages and drag table of a two-stage LOX/RP-1 launcher.
 
-This is the end-to-end demo of what exists so far (the trajectory and the optimiser come
-with later work): one OpenMDAO problem chains propulsion -> stage mass budget -> vehicle
-mass -> aerodynamics for a small launcher of the Electron class, then prints the engine
+The discipline chain alone, without trajectory or optimiser (the default study,
+small_launcher.py, has both): one OpenMDAO problem chains propulsion -> stage mass budget
+(each stage a StageGroup, as in the coupled LaunchVehicle) -> vehicle mass ->
+aerodynamics for a small launcher of the Electron class, then prints the engine
 performance, the mass breakdown, the ideal velocity budget and the Cd(Mach) table.
 
-Run it with `make study` or `python studies/discipline_demo.py`.
+Run it with `python studies/discipline_demo.py`.
 """
 
 import numpy as np
@@ -13,8 +14,9 @@ import openmdao.api as om
 
 import components  # noqa: F401  (keeps OpenMDAO's report folders out of the working directory)
 from components.aerodynamics import MACH_GRID, AerodynamicsComp
-from components.mass_budget import StageMassComp, VehicleMassComp
-from components.propulsion import STANDARD_GRAVITY, PropulsionComp
+from components.mass_budget import VehicleMassComp
+from components.propulsion import STANDARD_GRAVITY
+from mdo.stage import StageGroup, StageSpec
 
 PAYLOAD = 300.0  # kg
 DIAMETER = 1.2  # m
@@ -33,21 +35,8 @@ def build_problem():
     model = problem.model
     last = len(STAGES) - 1
     for index, stage in enumerate(STAGES):
-        name = f"stage{index + 1}"
-        group = model.add_subsystem(name, om.Group())
-        group.add_subsystem("engines", PropulsionComp(propellant="lox_rp1",
-                                                      num_engines=stage["engines"],
-                                                      cycle="gas_generator"),
-                            promotes_inputs=["chamber_pressure", "mixture_ratio",
-                                             ("engine_thrust_vac", "engine_thrust")])
-        group.add_subsystem("mass", StageMassComp(propellant="lox_rp1",
-                                                  num_engines=stage["engines"],
-                                                  fairing=index == last),
-                            promotes_inputs=["chamber_pressure", "mixture_ratio",
-                                             ("engine_thrust_vac", "engine_thrust")])
-        for source, target in (("engine_mass", "engine_mass"), ("throat_area", "throat_area"),
-                               ("exit_diameter", "exit_diameter")):
-            group.connect(f"engines.{source}", f"mass.{target}")
+        spec = StageSpec("lox_rp1", stage["engines"], "gas_generator")
+        model.add_subsystem(f"stage{index + 1}", StageGroup(spec=spec, fairing=index == last))
     mux = model.add_subsystem("mux", om.MuxComp(vec_size=len(STAGES)))
     for quantity in ("propellant", "inert"):
         mux.add_var(quantity, shape=(1,), axis=0, units="kg")
@@ -67,15 +56,12 @@ def build_problem():
     problem.setup()
     for index, stage in enumerate(STAGES):
         name = f"stage{index + 1}"
-        problem.set_val(f"{name}.chamber_pressure", stage["chamber_pressure"])
-        problem.set_val(f"{name}.mixture_ratio", stage["mixture_ratio"])
-        problem.set_val(f"{name}.engines.expansion_ratio", stage["expansion_ratio"])
-        problem.set_val(f"{name}.engine_thrust", stage["thrust"])
-        problem.set_val(f"{name}.mass.propellant_mass", stage["propellant_mass"])
-        problem.set_val(f"{name}.mass.diameter", DIAMETER)
+        for key in ("chamber_pressure", "mixture_ratio", "expansion_ratio", "propellant_mass"):
+            problem.set_val(f"{name}.{key}", stage[key])
+        problem.set_val(f"{name}.engine_thrust_vac", stage["thrust"])
+        problem.set_val(f"{name}.diameter", DIAMETER)
         problem.set_val(f"mux.propellant_{index}", stage["propellant_mass"])
-    problem.set_val(f"stage{last + 1}.mass.fairing_diameter", DIAMETER)
-    problem.set_val(f"stage{last + 1}.mass.fairing_length", FAIRING_LENGTH)
+    problem.set_val(f"stage{last + 1}.fairing_length", FAIRING_LENGTH)
     problem.set_val("length.fairing", FAIRING_LENGTH)
     problem.set_val("vehicle.payload_mass", PAYLOAD)
     problem.set_val("aero.diameter", DIAMETER)
@@ -88,10 +74,10 @@ def report(problem):
     value = lambda name: problem.get_val(name)[0]  # noqa: E731
     print(f"Two-stage LOX/RP-1 launcher, payload {PAYLOAD:.0f} kg, diameter {DIAMETER} m\n")
     print(f"{'':24}" + "".join(f"{f'stage {i + 1}':>12}" for i in range(len(STAGES))))
-    rows = [("engines", "engines.thrust_vac", 1e-3, "kN vac thrust"),
-            ("Isp vacuum", "engines.isp_vac", 1, "s"), ("Isp sea level", "engines.isp_sl", 1, "s"),
-            ("nozzle exit diameter", "engines.exit_diameter", 1, "m"),
-            ("engine mass (each)", "engines.engine_mass", 1, "kg"),
+    rows = [("engines", "engine.thrust_vac", 1e-3, "kN vac thrust"),
+            ("Isp vacuum", "engine.isp_vac", 1, "s"), ("Isp sea level", "engine.isp_sl", 1, "s"),
+            ("nozzle exit diameter", "engine.exit_diameter", 1, "m"),
+            ("engine mass (each)", "engine.engine_mass", 1, "kg"),
             ("propellant", "mass.propellant_mass", 1, "kg"), ("tanks", None, 1, "kg"),
             ("engines", "mass.engines_mass", 1, "kg"),
             ("thrust struct., TVC", None, 1, "kg"),
@@ -119,10 +105,10 @@ def report(problem):
           f"vehicle length {value('length.total'):.1f} m, "
           f"fineness {value('aero.fineness_ratio'):.1f}")
     print(f"lift-off mass {value('vehicle.lift_off_mass'):.0f} kg, lift-off thrust/weight "
-          f"{value('stage1.engines.thrust_sl') / (value('vehicle.lift_off_mass') * STANDARD_GRAVITY):.2f}")
+          f"{value('stage1.engine.thrust_sl') / (value('vehicle.lift_off_mass') * STANDARD_GRAVITY):.2f}")
     total = 0.0
     for index in range(len(STAGES)):
-        isp = value(f"stage{index + 1}.engines.isp_vac")
+        isp = value(f"stage{index + 1}.engine.isp_vac")
         dv = isp * STANDARD_GRAVITY * np.log(ignition[index] / burnout[index])
         total += dv
         print(f"  stage {index + 1}: ideal delta-v {dv:7.0f} m/s (vacuum Isp, rocket equation)")

@@ -1,18 +1,9 @@
 """Shared helpers for the test suite."""
 
-import csv
-from pathlib import Path
-
 import numpy as np
 import pytest
 
-DATA = Path(__file__).parent / "data"
-
-
-def read_csv(name):
-    """Rows (dicts of strings) of a CSV file in tests/data, skipping # comment lines."""
-    with open(DATA / name) as stream:
-        return list(csv.DictReader(line for line in stream if not line.startswith("#")))
+from components.validation_data import read_rows as read_csv  # noqa: F401  (for the tests)
 
 
 def number(text):

@@ -15,7 +15,7 @@ TABLE = read_csv("ussa1976.csv")  # sources: see the comment lines of the file
 @pytest.mark.parametrize("row", TABLE, ids=lambda row: f"{float(row['altitude_m']) / 1e3:g}km")
 def test_matches_published_table(row):
     # Source: U.S. Standard Atmosphere 1976 (NOAA-S/T 76-1562) as transcribed in the
-    # files named per row in tests/data/ussa1976.csv.
+    # files named per row in components/data/validation/ussa1976.csv.
     z = float(row["altitude_m"])
     state = atmosphere(z)
     tolerance = 0.01 if z <= 86.0e3 else 0.05

@@ -5,7 +5,7 @@ import openmdao.api as om
 import pytest
 from scipy.integrate import quad
 
-from benchmarks.real_stages import real_stage_results
+from mdo.real_stages import real_stage_results
 from components.mass_budget import (DOMES_AREA_FACTOR, DOMES_VOLUME_FACTOR,
                                     PRESSURANT_BOTTLE_PRESSURE, StageMassComp, VehicleMassComp,
                                     tank)
@@ -103,7 +103,7 @@ def test_stage_partials(fairing):
 # Acceptance criterion of the stage mass model: the structural ratio inert/(inert+propellant)
 # of real stages, predicted from their published propellant mass, propellants, diameter and
 # engines (engine dry masses as published), within 25 % each and 15 % in median. The stages
-# and their sources are in tests/data/real_stages.csv and tests/data/real_engines.csv (header
+# and their sources are in components/data/validation/real_stages.csv and components/data/validation/real_engines.csv (header
 # comments); EVERY row with the engine data needed counts, none may be dropped.
 @pytest.fixture(scope="module")
 def real_stages():

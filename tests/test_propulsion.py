@@ -9,7 +9,7 @@ from components.propulsion import (SEA_LEVEL_PRESSURE, STANDARD_GRAVITY, Propuls
 from components.thermochemistry import ideal_performance
 from tests.conftest import assert_partials_ok, number, read_csv
 
-# Sources: the engines' published data as named per row in tests/data/real_engines.csv.
+# Sources: the engines' published data as named per row in components/data/validation/real_engines.csv.
 ENGINES = [row for row in read_csv("real_engines.csv")
            if all(number(row[k]) for k in ("chamber_pressure_pa", "mixture_ratio",
                                             "expansion_ratio", "isp_vac_s"))]

@@ -1,20 +1,29 @@
 """The default demo study builds a consistent vehicle, and the CLI reports bad input cleanly."""
 
+import importlib.util
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
 from mdo.cli import main
 
 
+STUDIES = Path(__file__).resolve().parent.parent / "studies"
+
+
+def _study_script(name):
+    """A study script loaded as a module from its file (studies/ is not a package)."""
+    spec = importlib.util.spec_from_file_location(name, STUDIES / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
 def test_discipline_demo_vehicle_is_consistent(capsys):
-    sys.path.insert(0, "studies")
-    try:
-        import discipline_demo
-    finally:
-        sys.path.pop(0)
+    discipline_demo = _study_script("discipline_demo")
     problem = discipline_demo.build_problem()
     problem.run_model()
     stages = sum(problem.get_val(f"stage{i}.mass.stage_mass")[0] for i in (1, 2))

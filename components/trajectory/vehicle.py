@@ -133,7 +133,7 @@ class FlightPlan:
 
     vertical_time: float = 10.0  # s
     pitch_over: float | None = None  # deg; None lets the solver choose it
-    coast: bool = True  # free coast before the last burn
+    coast: bool = False  # free coast before the last burn (study and vehicle files alike)
     gravity_turn_stages: int = 1  # stages flown at zero angle of attack
 
     def __post_init__(self):

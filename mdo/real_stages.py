@@ -1,0 +1,71 @@
+"""Real liquid stages of the validation set (real_stages.csv) set up as stage problems.
+
+Shared by the stage validation benchmark (benchmarks.validation.stage_errors) and the
+acceptance test (tests/test_mass_budget.py). Each stage is predicted from its published
+propellant mass, propellant, diameter and engines: the engine row of real_engines.csv gives
+chamber pressure, mixture ratio and expansion ratio when the stage row leaves them blank,
+the stage's StageGroup (as in the launch vehicle) sizes the nozzles (throat area, exit
+diameter: they set the aft-skirt length) and the stage is given the engine's PUBLISHED dry mass (the Akin engine MER in
+components.propulsion is 15-41 % light on the F-1, J-2 and RD-180; an engine whose mass is
+not published falls back to that MER). Everything else is the model's prediction.
+"""
+
+from typing import NamedTuple
+
+import openmdao.api as om
+
+from components.validation_data import read_rows
+from mdo.stage import StageGroup, StageSpec
+
+ENGINE_CELLS = ("chamber_pressure_pa", "mixture_ratio", "expansion_ratio")
+
+
+class StageResult(NamedTuple):
+    """Model against published figures for one real stage (None fields: stage skipped)."""
+
+    stage: str
+    published_ratio: float
+    model_ratio: float | None
+    model_length: float | None
+    published_length: str
+    engine_mass_source: str  # "published" or "Akin MER"; "" when skipped
+
+
+def real_stage_results():
+    """One StageResult per row of real_stages.csv, in file order; rows without the engine
+    data needed (chamber pressure, mixture ratio, expansion ratio, thrust) are skipped."""
+    engines = {row["engine"]: row for row in read_rows("real_engines.csv")}
+    results = []
+    for row in read_rows("real_stages.csv"):
+        engine = engines.get(row["engine"], {})
+        inert = float(row["inert_mass_kg"])
+        propellant_mass = float(row["propellant_mass_kg"])
+        published = inert / (inert + propellant_mass)
+        cell = {k: row[k] or engine.get(k, "") for k in ENGINE_CELLS}
+        n = int(row["n_engines"])
+        thrust = float(row["thrust_vac_n_total"] or float(engine.get("thrust_vac_n") or 0) * n)
+        if not all(cell.values()) or thrust <= 0:
+            results.append(StageResult(row["stage"], published, None, None, row["length_m"], ""))
+            continue
+        published_engine = bool(engine.get("mass_kg"))
+        spec = StageSpec(row["propellant"], n, engine.get("cycle", "gas_generator"))
+        problem = om.Problem(reports=False)
+        problem.model.add_subsystem("stage", StageGroup(spec=spec,
+                                                        engine_mass_given=published_engine))
+        problem.setup()
+        for name, value in (("chamber_pressure", cell["chamber_pressure_pa"]),
+                            ("mixture_ratio", cell["mixture_ratio"]),
+                            ("expansion_ratio", cell["expansion_ratio"]),
+                            ("engine_thrust_vac", thrust / n),
+                            ("propellant_mass", propellant_mass),
+                            ("diameter", row["diameter_m"])):
+            problem.set_val(f"stage.{name}", float(value))
+        if published_engine:
+            problem.set_val("stage.mass.engine_mass", float(engine["mass_kg"]))
+        problem.run_model()
+        results.append(StageResult(row["stage"], published,
+                                   float(problem.get_val("stage.mass.structural_ratio")[0]),
+                                   float(problem.get_val("stage.mass.length")[0]),
+                                   row["length_m"],
+                                   "published" if published_engine else "Akin MER"))
+    return results

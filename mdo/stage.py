@@ -1,0 +1,82 @@
+"""One stage of a launch vehicle: what is fixed about it (StageSpec) and the OpenMDAO
+group of its engines, mass budget and nozzle fit (StageGroup).
+
+StageGroup promotes the stage's design inputs (chamber pressure, mixture ratio, engine
+thrust, expansion ratio, propellant mass, diameter) so that the vehicle group, the
+discipline demo and the real-stage validation wire stages the same way.
+"""
+
+from dataclasses import dataclass
+
+import openmdao.api as om
+
+from components.mass_budget import TVC_MASS_RELATIONS, StageMassComp
+from components.propellants import PROPELLANTS
+from components.propulsion import CYCLE_ISP_FACTOR, PropulsionComp
+
+# Inputs of each stage as StageGroup promotes them: units and default value.
+STAGE_INPUTS = {"propellant_mass": ("kg", 1.0e4), "diameter": ("m", 1.5),
+                "chamber_pressure": ("Pa", 7.0e6), "mixture_ratio": (None, 2.3),
+                "expansion_ratio": (None, 20.0), "engine_thrust_vac": ("N", 1.0e5)}
+
+
+@dataclass(frozen=True)
+class StageSpec:
+    """What is fixed about a stage: propellant, engine count, cycle and TVC actuation."""
+
+    propellant: str = "lox_rp1"
+    num_engines: int = 1
+    cycle: str = "gas_generator"
+    tvc_actuation: str = "hydraulic"
+
+    def __post_init__(self):
+        if self.propellant not in PROPELLANTS:
+            raise ValueError(f"propellant = {self.propellant!r} is not known; allowed: "
+                             + ", ".join(PROPELLANTS))
+        if not isinstance(self.num_engines, int) or self.num_engines < 1:
+            raise ValueError(f"num_engines = {self.num_engines!r} must be an integer >= 1")
+        if self.cycle not in CYCLE_ISP_FACTOR:
+            raise ValueError(f"cycle = {self.cycle!r} is not known; allowed: "
+                             + ", ".join(CYCLE_ISP_FACTOR))
+        if self.tvc_actuation not in TVC_MASS_RELATIONS:
+            raise ValueError(f"tvc_actuation = {self.tvc_actuation!r} is not known; allowed: "
+                             + ", ".join(TVC_MASS_RELATIONS))
+
+
+class StageGroup(om.Group):
+    """Engines and mass budget of one stage; inputs promoted to the stage's namespace."""
+
+    def initialize(self):
+        self.options.declare("spec", types=StageSpec)
+        self.options.declare("fairing", default=False, types=bool,
+                             desc="the top stage carries the payload fairing")
+        self.options.declare("engine_mass_given", default=False, types=bool,
+                             desc="engine mass is an input (a published figure), not the "
+                                  "engine model's")
+
+    def setup(self):
+        spec = self.options["spec"]
+        shared = ["chamber_pressure", "mixture_ratio", "engine_thrust_vac"]
+        self.add_subsystem("engine", PropulsionComp(propellant=spec.propellant,
+                                                    num_engines=spec.num_engines,
+                                                    cycle=spec.cycle),
+                           promotes_inputs=shared + ["expansion_ratio"])
+        fairing = [("fairing_diameter", "diameter"), "fairing_length"] if \
+            self.options["fairing"] else []
+        self.add_subsystem("mass", StageMassComp(propellant=spec.propellant,
+                                                 num_engines=spec.num_engines,
+                                                 tvc_actuation=spec.tvc_actuation,
+                                                 fairing=self.options["fairing"]),
+                           promotes_inputs=shared + ["propellant_mass", "diameter"] + fairing)
+        sized = ("throat_area", "exit_diameter") + (
+            () if self.options["engine_mass_given"] else ("engine_mass",))
+        for name in sized:
+            self.connect(f"engine.{name}", f"mass.{name}")
+        # the nozzles side by side in a square pattern must fit in the stage diameter
+        self.add_subsystem("nozzle_fit", om.ExecComp(
+            f"nozzle_fit = exit_diameter * {spec.num_engines ** 0.5!r} / diameter",
+            exit_diameter={"units": "m"}, diameter={"units": "m"}),
+            promotes_inputs=["diameter"], promotes_outputs=["nozzle_fit"])
+        self.connect("engine.exit_diameter", "nozzle_fit.exit_diameter")
+        for name, (units, value) in STAGE_INPUTS.items():
+            self.set_input_defaults(name, value, units=units)
