@@ -25,13 +25,13 @@ from scipy.integrate import cumulative_simpson
 from scipy.interpolate import CubicSpline
 
 from components.checks import require_finite
+from components.constants import SEA_LEVEL_PRESSURE, STANDARD_GRAVITY
 
 # Constants of the standard (Table 2 and section 1.2 of the 1976 standard).
 BOLTZMANN = 1.380622e-23  # N m / K
 AVOGADRO = 6.022169e26  # 1 / kmol
 GAS_CONSTANT = 8314.32  # N m / (kmol K)
 SEA_LEVEL_MOLAR_MASS = 28.9644  # kg / kmol
-STANDARD_GRAVITY = 9.80665  # m / s^2
 EARTH_RADIUS_AT_G0 = 6356766.0  # m, the r0 of the geopotential definition
 HEAT_CAPACITY_RATIO = 1.4
 BOTTOM_ALTITUDE = -5.0e3  # m
@@ -92,7 +92,7 @@ def gravity(z):
 def _layer_base_values():
     """Molecular temperature and pressure at each layer base, from hydrostatics."""
     temperature = [288.15]
-    pressure = [101325.0]
+    pressure = [SEA_LEVEL_PRESSURE]
     for base, top, lapse in zip(_LAYER_BASE[:-1], _LAYER_BASE[1:], _LAYER_LAPSE[:-1]):
         t_base, p_base = temperature[-1], pressure[-1]
         t_top = t_base + lapse * (top - base)

@@ -67,6 +67,8 @@ showed about the items, checked one by one on the big stages:
     has no published relation in the sources read and is not modelled.
 """
 
+from typing import NamedTuple
+
 import numpy as np
 import openmdao.api as om
 
@@ -212,7 +214,7 @@ class StageMassComp(om.ExplicitComponent):
         for name, wrt in depends_on.items():
             self.declare_partials(name, wrt, method="cs")
 
-    def compute(self, inputs, outputs):
+    def _check(self, inputs):
         for name, unit in (("propellant_mass", "kg"), ("mixture_ratio", ""), ("diameter", "m"),
                            ("engine_mass", "kg"), ("engine_thrust_vac", "N"),
                            ("chamber_pressure", "Pa"), ("throat_area", "m**2"),
@@ -220,66 +222,97 @@ class StageMassComp(om.ExplicitComponent):
                 (("fairing_length", "m"), ("fairing_diameter", "m"))
                 if self.options["fairing"] else ()):
             require_positive(f"stage {name.replace('_', ' ')}", inputs[name], unit)
-        liquids = propellant(self.options["propellant"])
-        n = self.options["num_engines"]
-        mass = inputs["propellant_mass"]
-        ratio = inputs["mixture_ratio"]
-        radius = 0.5 * inputs["diameter"]
-        fill = 1.0 + self.options["ullage"]
-        oxidizer_volume = fill * mass * ratio / (1.0 + ratio) / liquids.oxidizer.density
-        fuel_volume = fill * mass / (1.0 + ratio) / liquids.fuel.density
-
         # Below half the bottle pressure, or the helium bottle sizing is meaningless.
         require_in_range("stage tank pressure", inputs["tank_pressure"], 0.0,
                          0.5 * PRESSURANT_BOTTLE_PRESSURE, "Pa")
-        tank_pressure = inputs["tank_pressure"]
-        cylinders = 0.0
-        tank_masses, insulation, pressurization = [], 0.0, 0.0
-        for liquid, volume in ((liquids.oxidizer, oxidizer_volume), (liquids.fuel, fuel_volume)):
-            cylinder, _, area = tank(volume, radius)
-            cylinders = cylinders + cylinder
-            tank_masses.append(
-                TANK_MASS_PER_VOLUME.get(liquid.name, DEFAULT_TANK_MASS_PER_VOLUME) * volume)
-            insulation = insulation + INSULATION_PER_AREA.get(liquid.name, 0.0) * area
-            if liquid.name not in SELF_PRESSURISED:
-                pressurization = pressurization + pressurant_bottle_mass(volume, tank_pressure)
 
-        dome = DOME_HEIGHT_RATIO * radius
-        engine = engine_length(inputs["throat_area"], inputs["exit_diameter"])
-        circumference = 2.0 * np.pi * radius
-        intertank = shroud_mass(circumference * 2.0 * dome)
-        aft_skirt = shroud_mass(circumference * (engine + dome))
-        forward_skirt = shroud_mass(circumference * dome)
-        length = engine + cylinders + 4.0 * dome
-
+    def compute(self, inputs, outputs):
+        self._check(inputs)
+        mass = inputs["propellant_mass"]
+        radius = 0.5 * inputs["diameter"]
+        tanks = propellant_tanks(propellant(self.options["propellant"]), mass,
+                                 inputs["mixture_ratio"], radius,
+                                 1.0 + self.options["ullage"], inputs["tank_pressure"])
+        shell = stage_shell(radius, engine_length(inputs["throat_area"],
+                                                  inputs["exit_diameter"]), tanks.cylinders)
+        n = self.options["num_engines"]
         thrust = inputs["engine_thrust_vac"]
         items = {
-            "oxidizer_tank_mass": tank_masses[0],
-            "fuel_tank_mass": tank_masses[1],
-            "insulation_mass": insulation,
+            "oxidizer_tank_mass": tanks.oxidizer_mass,
+            "fuel_tank_mass": tanks.fuel_mass,
+            "insulation_mass": tanks.insulation,
             "engines_mass": n * inputs["engine_mass"],
             "thrust_structure_mass": THRUST_STRUCTURE_PER_THRUST * n * thrust,
             "gimbals_mass": n * gimbal_mass(thrust, inputs["chamber_pressure"]),
             "tvc_mass": n * tvc_mass(thrust, self.options["tvc_actuation"]),
             "avionics_mass": avionics_mass(mass),
-            "wiring_mass": wiring_mass(mass, length),
-            "intertank_mass": intertank,
-            "aft_skirt_mass": aft_skirt,
-            "forward_skirt_mass": forward_skirt,
-            "pressurization_mass": pressurization,
+            "wiring_mass": wiring_mass(mass, shell.length),
+            "intertank_mass": shell.intertank,
+            "aft_skirt_mass": shell.aft_skirt,
+            "forward_skirt_mass": shell.forward_skirt,
+            "pressurization_mass": tanks.pressurization,
         }
         for name, value in items.items():
             outputs[name] = value
         inert = sum(items.values())
-        outputs["oxidizer_volume"] = oxidizer_volume
-        outputs["fuel_volume"] = fuel_volume
+        outputs["oxidizer_volume"] = tanks.oxidizer_volume
+        outputs["fuel_volume"] = tanks.fuel_volume
         outputs["inert_mass"] = inert
         outputs["stage_mass"] = inert + mass
         outputs["structural_ratio"] = inert / (inert + mass)
-        outputs["length"] = length
+        outputs["length"] = shell.length
         if self.options["fairing"]:
             outputs["fairing_mass"] = shroud_mass(
                 fairing_area(inputs["fairing_diameter"], inputs["fairing_length"]))
+
+
+class Tanks(NamedTuple):
+    """The propellant tanks of a stage: volumes (m^3), masses (kg), cylinder length (m)."""
+
+    oxidizer_volume: float
+    fuel_volume: float
+    oxidizer_mass: float
+    fuel_mass: float
+    insulation: float
+    pressurization: float  # helium bottles of the tanks that are not self-pressurised
+    cylinders: float  # length of the two cylindrical sections
+
+
+def propellant_tanks(liquids, mass, ratio, radius, fill, tank_pressure):
+    """Tanks for `mass` of propellant at mixture `ratio`, each volume times `fill`
+    (1 + ullage), in cylinders of `radius` closed by domes (complex-step safe)."""
+    oxidizer_volume = fill * mass * ratio / (1.0 + ratio) / liquids.oxidizer.density
+    fuel_volume = fill * mass / (1.0 + ratio) / liquids.fuel.density
+    cylinders, masses, insulation, pressurization = 0.0, [], 0.0, 0.0
+    for liquid, volume in ((liquids.oxidizer, oxidizer_volume), (liquids.fuel, fuel_volume)):
+        cylinder, _, area = tank(volume, radius)
+        cylinders = cylinders + cylinder
+        masses.append(TANK_MASS_PER_VOLUME.get(liquid.name, DEFAULT_TANK_MASS_PER_VOLUME)
+                      * volume)
+        insulation = insulation + INSULATION_PER_AREA.get(liquid.name, 0.0) * area
+        if liquid.name not in SELF_PRESSURISED:
+            pressurization = pressurization + pressurant_bottle_mass(volume, tank_pressure)
+    return Tanks(oxidizer_volume, fuel_volume, masses[0], masses[1], insulation,
+                 pressurization, cylinders)
+
+
+class Shell(NamedTuple):
+    """The shrouds of a stage (kg) and its length (m)."""
+
+    intertank: float
+    aft_skirt: float
+    forward_skirt: float
+    length: float
+
+
+def stage_shell(radius, engine, cylinders):
+    """Intertank between the domes, aft skirt over the engine and the lower dome, forward
+    skirt over the upper dome; length = engine + tank cylinders + four domes."""
+    dome = DOME_HEIGHT_RATIO * radius
+    circumference = 2.0 * np.pi * radius
+    return Shell(shroud_mass(circumference * 2.0 * dome),
+                 shroud_mass(circumference * (engine + dome)),
+                 shroud_mass(circumference * dome), engine + cylinders + 4.0 * dome)
 
 
 class VehicleMassComp(om.ExplicitComponent):

@@ -17,11 +17,10 @@ import numpy as np
 import openmdao.api as om
 
 from components.checks import require_choice, require_in_range, require_positive
+from components.constants import SEA_LEVEL_PRESSURE, STANDARD_GRAVITY  # noqa: F401 (API)
 from components.propellants import PROPELLANTS
 from components.thermochemistry import ideal_performance
 
-STANDARD_GRAVITY = 9.80665  # m/s^2, defines specific impulse
-SEA_LEVEL_PRESSURE = 101325.0  # Pa
 C_STAR_EFFICIENCY = 0.98
 THRUST_COEFFICIENT_EFFICIENCY = 0.975
 CYCLE_ISP_FACTOR = {"gas_generator": 0.98, "staged_combustion": 1.0, "expander": 1.0,

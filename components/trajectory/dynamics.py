@@ -16,9 +16,7 @@ arrays of any common shape (one element per trajectory of a swarm).
 
 import numpy as np
 
-EARTH_RADIUS = 6.371e6  # m, seed thesis and DESIGN.md
-EARTH_MU = 3.986004418e14  # m^3/s^2, WGS 84 / IERS
-SIDEREAL_DAY = 86164.0  # s, seed eq. 4.31
+from components.constants import EARTH_MU, EARTH_RADIUS, SIDEREAL_DAY  # noqa: F401 (API)
 
 # Rows of the free-flight vector: x, h, V, gamma, the costates lh, lV, lg, and Q, the
 # integral of (T/m)^2 |(lV, lg/V)|, from which the mass costate follows (see free_flight).
