@@ -35,9 +35,8 @@ class LaunchVehicle(om.Group):
     def initialize(self):
         self.options.declare("stages", types=tuple, desc="StageSpec per stage, first first")
         self.options.declare("mission", types=Mission)
-        self.options.declare("plan", types=FlightPlan, default=FlightPlan(),
-                             desc="coast and gravity-turn stages (vertical time and "
-                                  "pitch-over are inputs)")
+        self.options.declare("coast", default=FlightPlan.coast, types=bool,
+                             desc="a free coast before the last burn")
         self.options.declare("sizing", default=DEFAULT_SIZING, values=SIZINGS)
         self.options.declare("reserve", default=0.02, lower=0.0, upper=0.5,
                              desc="last-stage propellant reserve, fraction of the need")
@@ -112,7 +111,7 @@ class LaunchVehicle(om.Group):
         n = len(self.options["stages"])
         sized = self.options["sizing"] == "sized"
         self.add_subsystem("trajectory", TrajectoryComp(
-            num_stages=n, mission=self.options["mission"], plan=self.options["plan"],
+            num_stages=n, mission=self.options["mission"], coast=self.options["coast"],
             mach=MACH_GRID, seed=self.options["seed"],
             sizing_reserve=self.options["reserve"] if sized else 0.0),
             promotes_inputs=["payload_mass", "vertical_time", "pitch_over"])

@@ -77,7 +77,7 @@ class Study:
     nose_shape: str
     nose_fineness: float
     fairing_length: float
-    plan: FlightPlan
+    coast: bool  # a free coast before the last burn
     pitch_over: Quantity  # deg
     vertical_time: float
     constraints: dict  # key -> {"lower": x, "upper": y} in the file's units
@@ -170,12 +170,12 @@ def _vehicle(data):
 
 
 def _trajectory(data):
-    """(FlightPlan, pitch-over Quantity in deg, vertical time) of [trajectory]."""
+    """(coast, pitch-over Quantity in deg, vertical time) of [trajectory]."""
     table = _table(data, "trajectory", _TRAJECTORY)
     vertical = _number("trajectory.vertical_time", table.get("vertical_time", 10.0), 0.5, 120.0)
     coast = _flag("trajectory.coast", table.get("coast", FlightPlan.coast))
     pitch = _quantity("trajectory.pitch_over", table.get("pitch_over", 1.0), 0.0, 45.0)
-    return FlightPlan(vertical, None, coast), pitch, vertical
+    return coast, pitch, vertical
 
 
 def _stage(table, where, last_sized):
@@ -268,10 +268,10 @@ def parse_study(text, name="study"):
     data = _sections(text, name)
     mission, payload = _mission(data)
     vehicle = _vehicle(data)
-    plan, pitch, vertical = _trajectory(data)
+    coast, pitch, vertical = _trajectory(data)
     specs, inputs = _stages(data, vehicle["sizing"])
     return Study(name=data.get("name", name), text=text, mission=mission, payload_mass=payload,
-                 stages=specs, stage_inputs=inputs, plan=plan, pitch_over=pitch,
+                 stages=specs, stage_inputs=inputs, coast=coast, pitch_over=pitch,
                  vertical_time=vertical, constraints=_constraints(data, vehicle["sizing"]),
                  driver=_driver_settings(data), recording=_recording(data), **vehicle)
 
@@ -306,7 +306,7 @@ def build_problem(study, recorder=None):
     seed = int(study.driver.get("seed", 0))
     problem = om.Problem(reports=False)
     problem.model.add_subsystem("vehicle", LaunchVehicle(
-        stages=study.stages, mission=study.mission, plan=study.plan, sizing=study.sizing,
+        stages=study.stages, mission=study.mission, coast=study.coast, sizing=study.sizing,
         reserve=study.reserve, nose_shape=study.nose_shape, seed=seed), promotes=["*"])
     problem.driver = _driver(study.driver, seed)
     # SLSQP works on design variables scaled to [0, 1]; OpenMDAO's differential evolution

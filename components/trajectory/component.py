@@ -46,9 +46,10 @@ class TrajectoryComp(om.ExplicitComponent):
     def initialize(self):
         self.options.declare("num_stages", default=2, types=int, lower=2)
         self.options.declare("mission", types=Mission, desc="target orbit and launch site")
-        self.options.declare("plan", types=FlightPlan, default=FlightPlan(),
-                             desc="coast and gravity-turn stages; vertical time and "
-                                  "pitch-over are inputs")
+        self.options.declare("coast", default=FlightPlan.coast, types=bool,
+                             desc="a free coast before the last burn")
+        self.options.declare("gravity_turn_stages", default=FlightPlan.gravity_turn_stages,
+                             types=int, lower=1, desc="stages flown at zero angle of attack")
         self.options.declare("mach", default=MACH_GRID, types=np.ndarray,
                              desc="Mach numbers of the cd input")
         self.options.declare("seed", default=0, types=int, desc="particle swarm seed")
@@ -74,12 +75,12 @@ class TrajectoryComp(om.ExplicitComponent):
         self.add_output("pitch_over_used", np.radians(2.0), units="rad",
                         desc="the pitch-over flown (the input)")
         self.add_output("feasible", 1.0, desc="1 when the orbit is reached, else 0")
-        self._solver = TrajectorySolver(self.options["mission"], self.options["plan"],
+        self._solver = TrajectorySolver(self.options["mission"], self._plan(),
                                         self.options["seed"])
 
     def setup_partials(self):
-        # without a coast in the plan its duration is 0 whatever the inputs
-        self.declare_partials([name for name in DIFFERENTIATED if self.options["plan"].coast
+        # without a coast its duration is 0 whatever the inputs
+        self.declare_partials([name for name in DIFFERENTIATED if self.options["coast"]
                                or name != "coast_duration"], "*")
         self.declare_partials("pitch_over_used", "pitch_over", val=1.0)
 
@@ -87,6 +88,11 @@ class TrajectoryComp(om.ExplicitComponent):
     def swarm_searches(self):
         """Solves that needed the particle swarm (the others were warm-started)."""
         return self._solver.swarm_searches
+
+    def _plan(self, vertical_time=FlightPlan.vertical_time, pitch_over_deg=None):
+        """The FlightPlan of the options, with the vertical time and pitch-over inputs."""
+        return FlightPlan(vertical_time, pitch_over_deg, self.options["coast"],
+                          self.options["gravity_turn_stages"])
 
     def _layout(self):
         """(name, size) of the inputs in the order of the parameter vector."""
@@ -109,8 +115,7 @@ class TrajectoryComp(om.ExplicitComponent):
                           float(values["reference_area"][0]), values["cd"].copy(),
                           self.options["mach"], float(values["fairing_mass"][0]))
         pitch = float(np.degrees(values["pitch_over"][0]))
-        plan = replace(self.options["plan"], vertical_time=float(values["vertical_time"][0]),
-                       pitch_over=pitch)
+        plan = self._plan(float(values["vertical_time"][0]), pitch)
         return vehicle, Flight(plan, pitch, self.options["mission"].target(), coast)
 
     def vehicle(self, inputs):
@@ -164,7 +169,7 @@ class TrajectoryComp(om.ExplicitComponent):
                 lambda p: self._vehicle_of(p, flight.coast),
                 self._parameters(inputs), flight, np.array(self.result.unknowns))
         for row, output in enumerate(DIFFERENTIATED):
-            if output == "coast_duration" and not self.options["plan"].coast:
+            if output == "coast_duration" and not self.options["coast"]:
                 continue
             at = 0
             for name, size in layout:
@@ -178,8 +183,9 @@ def trajectory_problem(vehicle, mission, plan, seed=0):
     and examples."""
     problem = om.Problem(reports=False)
     problem.model.add_subsystem("trajectory", TrajectoryComp(
-        num_stages=len(vehicle.stages), mission=mission, plan=plan, mach=vehicle.mach,
-        seed=seed), promotes=["*"])
+        num_stages=len(vehicle.stages), mission=mission, coast=plan.coast,
+        gravity_turn_stages=plan.gravity_turn_stages, mach=vehicle.mach, seed=seed),
+        promotes=["*"])
     problem.setup()
     for name in STAGE_FIELDS:
         problem.set_val(name, [getattr(stage, name) for stage in vehicle.stages])
