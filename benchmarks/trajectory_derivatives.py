@@ -7,27 +7,17 @@ against every input) against the time of one warm re-solve, and the largest erro
 its Jacobian blocks against central differences of complete re-solves.
 """
 
-import statistics
-import time
 from pathlib import Path
 
 import numpy as np
 
+from benchmarks.timing import median_time
 from components.trajectory.component import trajectory_problem
 from components.trajectory.implicit_derivatives import DIFFERENTIATED
 from mdo.vehicle_file import load_vehicle
 
 EXAMPLES = Path(__file__).parent.parent / "examples"
 VEHICLES = ("two_stage.toml", "three_stage_coast.toml")
-
-
-def _median_time(function, repeat=5):
-    times = []
-    for _ in range(repeat):
-        started = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - started)
-    return statistics.median(times)
 
 
 def bench(path):
@@ -39,8 +29,8 @@ def bench(path):
     inputs = sum(np.size(problem.get_val(name)) for name in (
         "propellant_mass", "inert_mass", "thrust_vac", "isp_vac", "exit_area", "payload_mass",
         "fairing_mass", "reference_area", "cd", "vertical_time", "pitch_over"))
-    linearize = _median_time(problem.model.run_linearize)
-    solve = _median_time(problem.model.run_solve_nonlinear)
+    linearize = median_time(problem.model.run_linearize)
+    solve = median_time(problem.model.run_solve_nonlinear)
     data = problem.check_partials(out_stream=None, method="fd", form="central", step=1e-5,
                                   step_calc="rel_avg")["trajectory"]
     worst = max(np.abs(pair["J_fwd"] - pair["J_fd"]).max()

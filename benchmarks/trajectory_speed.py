@@ -10,12 +10,11 @@ numba propagation of a 40-particle batch, and the independent direct method
 """
 
 import dataclasses
-import statistics
-import time
 from pathlib import Path
 
 import numpy as np
 
+from benchmarks.timing import median_time
 from components.trajectory.direct_shooting import solve_direct
 from components.trajectory.dynamics import GAMMA, H, V
 from components.trajectory.free_flight import BURN_STEPS, COAST_STEPS, FreeFlight
@@ -52,15 +51,6 @@ def _bigger_last_stage(vehicle, factor=1.001):
     return dataclasses.replace(vehicle, stages=vehicle.stages[:-1] + (stage,))
 
 
-def _median_time(function, repeat):
-    times = []
-    for _ in range(repeat):
-        started = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - started)
-    return statistics.median(times)
-
-
 def bench(path):
     name, vehicle, mission, plan = load_vehicle(path)
     print(f"\n{name} ({path.name})")
@@ -68,7 +58,7 @@ def bench(path):
     TrajectorySolver(mission, plan, seed=12345).solve(vehicle)
 
     results = []
-    cold = _median_time(lambda: results.append(
+    cold = median_time(lambda: results.append(
         TrajectorySolver(mission, plan, seed=0).solve(vehicle)), 5)
     result = results[-1]
     print(f"  cold solve (new solver, swarm + refinement, median of 5, after a warm-up "
@@ -87,7 +77,7 @@ def bench(path):
         warm_results.append(solver.solve(pair[counter[0] % 2]))
         counter[0] += 1
 
-    warm = _median_time(warm_solve, 10)
+    warm = median_time(warm_solve, 10)
     warm_result = warm_results[0]
     print(f"  warm re-solve (same solver, last-stage propellant +/-0.1 % alternately, "
           f"median of 10): {warm * 1e3:.1f} ms [target <= {WARM_TARGET * 1e3:g} ms: "
@@ -123,7 +113,7 @@ def bench(path):
         flight = FreeFlight(vehicle, start, plan.gravity_turn_stages, problem.coast,
                             problem.target, compiled=compiled)
         flight.propagate(batch)
-        speeds[compiled] = _median_time(lambda: flight.propagate(batch), 5)
+        speeds[compiled] = median_time(lambda: flight.propagate(batch), 5)
     print(f"  40-particle propagation: numpy {speeds[False] * 1e3:.2f} ms, numba "
           f"{speeds[True] * 1e3:.2f} ms ({speeds[False] / speeds[True]:.0f}x)")
 
