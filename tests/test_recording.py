@@ -1,5 +1,6 @@
 """HDF5Recorder and HDF5CaseReader: round trip of an SLSQP run with units, bounds and model
-extras, durability under SIGKILL, and one-line errors for bad files and cases."""
+extras, durability under SIGKILL, one writer per file and no accidental overwrite, solver
+cases labelled by where the solver sits, and one-line errors for bad files and cases."""
 
 import os
 import signal
@@ -45,7 +46,7 @@ class FlightComp(om.ExplicitComponent):
                 "reason": "reached orbit"}
 
 
-def build_problem(path, record_on="driver"):
+def build_problem(path, record_on="driver", overwrite=False):
     """min y = (x-3)^2 + 2|z|^2 (kg) with x + z0 <= 2 m (200 cm) and z1 = 0.25 m, two
     stage mass groups and the flight stand-in; recorder on the driver or the problem."""
     problem = om.Problem(reports=False)
@@ -74,7 +75,7 @@ def build_problem(path, record_on="driver"):
     model.add_constraint("margin", lower=0.0)  # a response, so the driver runs FlightComp
     problem.driver = om.ScipyOptimizeDriver(optimizer="SLSQP", tol=1e-10)
     problem.driver.options["maxiter"] = 50
-    recorder = HDF5Recorder(path, metadata={"study": STUDY_TEXT, "seed": 3})
+    recorder = HDF5Recorder(path, metadata={"study": STUDY_TEXT, "seed": 3}, overwrite=overwrite)
     requester = problem.driver if record_on == "driver" else problem
     requester.add_recorder(recorder)
     requester.recording_options["includes"] = ["*"]
@@ -197,6 +198,63 @@ def test_set_driver_status_and_problem_cases(tmp_path):
         assert reader.message == "stopped by the user"
 
 
+def test_one_writer_per_file_and_no_replacement_without_overwrite(tmp_path):
+    """The write lock is held from construction to shutdown (problem.cleanup()) and taken
+    again by a later write; an existing file is replaced only with overwrite=True."""
+    path, lock = tmp_path / "twice.h5", tmp_path / "twice.h5.lock"
+    problem, recorder = build_problem(path, record_on="problem")
+    assert lock.exists()
+    with pytest.raises(ValueError, match=r"twice.h5 is being written by another run "
+                                         rf"\(process {os.getpid()}, lock .*twice.h5.lock\)"):
+        HDF5Recorder(path, overwrite=True)
+    problem.run_model()
+    problem.record("first")
+    problem.cleanup()
+    assert not lock.exists()
+    recorder.set_driver_status(True, "a write after shutdown takes the lock again")
+    with pytest.raises(ValueError, match="being written by another run"):
+        HDF5Recorder(path, overwrite=True)
+    recorder.close()
+    with pytest.raises(ValueError, match=r"twice.h5 exists: pass overwrite=True to replace "
+                                         "it, or choose another file"):
+        HDF5Recorder(path)
+    problem, _ = build_problem(path, record_on="problem", overwrite=True)
+    problem.run_model()
+    problem.record("second")
+    problem.cleanup()
+    with case_reader(path) as reader:
+        assert reader.list_cases() == ["second"]
+
+
+class RecordedBlockGS(om.NonlinearBlockGS):
+    """A nonlinear solver whose SOLVER label does not start with "NL"."""
+
+    SOLVER = "custom"
+
+
+def test_solver_cases_are_labelled_by_where_the_solver_sits(tmp_path):
+    problem = om.Problem(reports=False)
+    for name, solver, equation in (
+            ("newton", om.NewtonSolver(solve_subsystems=False, iprint=-1), "3.0*y1**3 - 2.0"),
+            ("custom", RecordedBlockGS(maxiter=50, iprint=-1), "0.3*y1**2 - 2.0")):
+        loop = problem.model.add_subsystem(name, om.Group())
+        loop.add_subsystem("a", om.ExecComp("y1 = 0.5*y2 + 1.0 + x"), promotes=["*"])
+        loop.add_subsystem("b", om.ExecComp(f"y2 = {equation}"), promotes=["*"])
+        loop.nonlinear_solver, loop.linear_solver = solver, om.DirectSolver()
+    newton = problem.model.newton.nonlinear_solver
+    newton.linesearch = om.ArmijoGoldsteinLS(c=1.0, maxiter=3, iprint=-1)  # backtracks
+    recorder = HDF5Recorder(tmp_path / "solvers.h5")
+    for solver in (newton, newton.linesearch, problem.model.custom.nonlinear_solver):
+        solver.add_recorder(recorder)
+    problem.setup()
+    problem.run_model()
+    problem.cleanup()
+    with case_reader(tmp_path / "solvers.h5") as reader:
+        assert reader.list_sources() == ["custom.nonlinear_solver", "newton.nonlinear_solver",
+                                         "newton.nonlinear_solver.linesearch"]
+        assert reader.get_cases("custom.nonlinear_solver")[-1].abs_err < 1e-9
+
+
 _KILLED_SCRIPT = """
 import sys, time
 from test_recording import build_problem
@@ -237,6 +295,8 @@ def test_a_run_killed_by_sigkill_keeps_every_reported_case(tmp_path):
         assert np.array_equal(last.get_val("x"), [reported - 1.0])
         assert last.vehicle() == VEHICLE
         assert reader.success is None
+    assert Path(f"{path}.lock").exists()  # left by the killed writer, and no obstacle:
+    HDF5Recorder(path, overwrite=True).close()
 
 
 def test_bad_files_and_cases_are_value_errors_naming_them(tmp_path, study):

@@ -7,6 +7,11 @@ SIGKILL) leaves a file that opens and holds every completed case, and other proc
 read it while the run goes on. A reader in the recording process must be closed before the
 next case is recorded.
 
+An existing file is replaced only with overwrite=True. From construction to shutdown
+(problem.cleanup()) the recorder holds the file's write lock (mdo.recording.lock,
+`<file>.lock`), so a second writer of the same file is refused with a clear error instead
+of the two interleaving; the kernel releases the lock if the process dies.
+
 File layout::
 
     /                          attrs: format = "lv-mdo-cases", format_version = 1, created,
@@ -30,9 +35,12 @@ File layout::
     /cases/<counter:06d>       one group per case; attrs: name (OpenMDAO iteration coordinate
                                e.g. "rank0:ScipyOptimize_SLSQP|3", or the problem case name),
                                counter, source ("driver", "problem", a system path or "root",
-                               "<path>.nonlinear_solver"), timestamp, success, msg,
-                               abs_err/rel_err (solvers), complete (written last: a case
-                               without complete = True is ignored)
+                               or a solver by where it sits: "<path>.nonlinear_solver",
+                               "<path>.nonlinear_solver.linesearch"), timestamp, success, msg,
+                               abs_err/rel_err (solvers), groups (the groups below that the
+                               case holds, space-separated), complete (written last: a case
+                               without complete = True, or without one of its groups, is
+                               not a complete case)
         outputs/<abs>, inputs/<abs>, residuals/<abs>
                                datasets of the values, model units, attr units
         extras/<system path or "model">/<name>/...
@@ -51,6 +59,7 @@ import importlib.metadata
 import json
 import time
 import weakref
+from pathlib import Path
 
 import h5py
 import numpy as np
@@ -58,6 +67,8 @@ from openmdao.core.driver import Driver
 from openmdao.core.problem import Problem
 from openmdao.core.system import System
 from openmdao.recorders.case_recorder import CaseRecorder
+
+from mdo.recording.lock import WriteLock
 
 FORMAT = "lv-mdo-cases"
 FORMAT_VERSION = 1
@@ -121,6 +132,14 @@ def _model_of(requester):
     return system._problem_meta["model_ref"]()
 
 
+def _solver_role(solver):
+    """Where a recorded solver sits in its system: its nonlinear_solver, or the line search
+    of that solver, told apart by identity, not by the solver's class or SOLVER label
+    (OpenMDAO records no other solver: add_recorder refuses linear solvers)."""
+    return ("nonlinear_solver" if solver is solver._system().nonlinear_solver
+            else "nonlinear_solver.linesearch")
+
+
 def _attr_value(value):
     """A driver metadata value as an HDF5 attribute (index sets as flat arrays)."""
     if hasattr(value, "as_array"):
@@ -129,11 +148,18 @@ def _attr_value(value):
 
 
 class HDF5Recorder(CaseRecorder):
-    """Records cases, metadata and model extras into an HDF5 file, flushed case by case."""
+    """Records cases, metadata and model extras into an HDF5 file, flushed case by case.
+    overwrite: replace the file if it exists (else a ValueError)."""
 
-    def __init__(self, filepath, metadata=None, record_viewer_data=False):
+    def __init__(self, filepath, metadata=None, record_viewer_data=False, overwrite=False):
         super().__init__(record_viewer_data)
         self._filepath = str(filepath)
+        self._lock = WriteLock(self._filepath)
+        self._lock.acquire()
+        if not overwrite and Path(self._filepath).exists():
+            self._lock.release()
+            raise ValueError(f"{self._filepath} exists: pass overwrite=True to replace it, "
+                             "or choose another file")
         self._user_metadata = dict(metadata or {})
         self._active = False  # recording on this process, the file created
         self._units = {}
@@ -168,12 +194,15 @@ class HDF5Recorder(CaseRecorder):
 
     @contextlib.contextmanager
     def _writing(self):
-        """The file open for appending during the block, closed (so flushed) after it."""
+        """The file open for appending during the block, closed (so flushed) after it; the
+        write lock taken again if a shutdown released it."""
+        self._lock.acquire()
         with h5py.File(self._filepath, "a") as file:
             yield file
 
     def _create(self):
         """Create the file (replacing an old one) with the format, user metadata, versions."""
+        self._lock.acquire()
         with h5py.File(self._filepath, "w") as file:
             file.attrs.update(format=FORMAT, format_version=FORMAT_VERSION,
                               created=time.strftime("%Y-%m-%dT%H:%M:%S%z"))
@@ -240,7 +269,7 @@ class HDF5Recorder(CaseRecorder):
                 write_value(group, "extras", extras)
         group.attrs.update(name=name, counter=self._counter, source=source,
                            timestamp=metadata["timestamp"], success=bool(metadata["success"]),
-                           msg=metadata["msg"] or "", **attrs)
+                           msg=metadata["msg"] or "", groups=" ".join(group), **attrs)
         group.attrs["complete"] = True
 
     def record_iteration_driver(self, recording_requester, data, metadata):
@@ -260,9 +289,8 @@ class HDF5Recorder(CaseRecorder):
     def record_iteration_solver(self, recording_requester, data, metadata):
         """A solver iteration, with its absolute and relative errors."""
         path = recording_requester._system().pathname or "root"
-        kind = "nonlinear_solver" if recording_requester.SOLVER.startswith("NL") else \
-            "nonlinear_solver.linesearch"
-        self._write_case(f"{path}.{kind}", self._iteration_coordinate, data, metadata,
+        self._write_case(f"{path}.{_solver_role(recording_requester)}",
+                         self._iteration_coordinate, data, metadata,
                          abs_err=float(data.get("abs") or 0.0),
                          rel_err=float(data.get("rel") or 0.0))
 
@@ -333,7 +361,12 @@ class HDF5Recorder(CaseRecorder):
         self._status_set = True
 
     def shutdown(self):
-        """Record the driver's own status unless set_driver_status was called."""
+        """Record the driver's own status unless set_driver_status was called, and close."""
         driver = self._driver() if self._driver is not None else None
         if not self._status_set and driver is not None:
             self.set_driver_status(driver.result.success, driver.result.exit_status)
+        self.close()
+
+    def close(self):
+        """Release the file's write lock (a later write takes it again)."""
+        self._lock.release()

@@ -1,22 +1,73 @@
 """Read an HDF5Recorder file with OpenMDAO's CaseReader vocabulary.
 
-Only cases marked complete are seen, so a file left by a killed run reads like a finished
-one, minus the final driver status. Values come in model units unless units are asked for;
-design variables and responses come in the units the driver declared for them, as
-OpenMDAO's Case does.
+Only complete cases are seen: marked complete, with every group they were written with.
+So a file left by a killed run reads like a finished one, minus the final driver status;
+a case marked complete but lacking a group is damaged, listed apart (`damaged`). Values
+come in model units unless units are asked for; design variables and responses come in
+the units the driver declared for them, as OpenMDAO's Case does.
+
+A file that cannot be read gives one ValueError naming it: missing, not HDF5, not an
+lv-mdo file, of a newer format version, without a complete case (and why), or damaged
+(h5py's errors on a damaged file are turned into it where this module reads the file).
 """
+
+import contextlib
 
 import h5py
 import numpy as np
 from openmdao.utils.units import convert_units
 
-from mdo.recording.hdf5_recorder import FORMAT
+from mdo.recording.hdf5_recorder import FORMAT, FORMAT_VERSION
 
 INFINITE_BOUND = 1e29  # OpenMDAO's unset bounds are +-1e30
 # A constraint is met within 1e-5 of max(1, |bound|): SLSQP holds constraints to its own
 # tolerance (1e-6 on scaled values), which the payload sweep showed to reach 2e-6 of the
 # bound at converged optima; 1e-6 called those "infeasible".
 FEASIBILITY_RTOL = 1e-5
+
+
+@contextlib.contextmanager
+def damage_reported(path):
+    """h5py's errors on a damaged file, raised in the block, as one ValueError naming the
+    file (the block must raise no ValueError of its own)."""
+    try:
+        yield
+    except (OSError, KeyError, ValueError, RuntimeError) as error:
+        reason = error.args[0] if isinstance(error, KeyError) and error.args else error
+        raise ValueError(f"{path} is damaged: {reason}") from None
+
+
+def open_case_file(path):
+    """The lv-mdo case (or sweep) file at path, open for reading, its format and format
+    version checked."""
+    try:
+        file = h5py.File(path, "r", locking=False)
+    except FileNotFoundError:
+        raise ValueError(f"no case file {path}") from None
+    except OSError:
+        raise ValueError(f"{path} is not an HDF5 file (or its header is damaged)") from None
+    try:
+        with damage_reported(path):
+            kind, version = file.attrs.get("format"), file.attrs.get("format_version")
+        if kind != FORMAT:
+            raise ValueError(f"{path} is not an lv-mdo case file (HDF5Recorder)")
+        if not isinstance(version, (int, np.integer)):
+            raise ValueError(f"{path} is damaged: its format_version is {version!r}")
+        if version > FORMAT_VERSION:
+            raise ValueError(f"{path} has format_version {version}, newer than the "
+                             f"{FORMAT_VERSION} this lv-mdo reads: read it with a newer lv-mdo")
+    except ValueError:
+        file.close()
+        raise
+    return file
+
+
+def case_damage(group):
+    """What a case marked complete lacks of the groups it was written with, as text ("" when
+    it lacks none); files written before the `groups` attribute need outputs."""
+    missing = [name for name in str(group.attrs.get("groups", "outputs")).split()
+               if name not in group]
+    return f"marked complete without its {', '.join(missing)}" if missing else ""
 
 
 def read_value(item):
@@ -44,6 +95,12 @@ def _attrs(item):
     """The attributes of an HDF5 object as a plain dict (strings, numbers, arrays)."""
     return {key: value.item() if isinstance(value, np.generic) else value
             for key, value in item.attrs.items()}
+
+
+def _attrs_of_members(group):
+    """{name: _attrs(member)} of the members of a group (indexed one by one: h5py's
+    items() gives None for a member it cannot open)."""
+    return {name: _attrs(group[name]) for name in group}
 
 
 def _bound(meta, key):
@@ -121,7 +178,7 @@ class HDF5Case:
         for absolute, value in self.inputs.items():
             if reader.promoted(absolute) == name:
                 return np.asarray(value), reader.units(absolute)
-        raise ValueError(f"case {self.name} has no variable {name}")
+        raise ValueError(f"case {self.name} of {reader.path} has no variable {name}")
 
     def _driver_value(self, meta):
         """A design variable or response in the units the driver declared for it."""
@@ -192,15 +249,53 @@ class HDF5CaseReader:
 
     def __init__(self, path):
         self.path = str(path)
+        self._file = open_case_file(self.path)
         try:
-            self._file = h5py.File(self.path, "r", locking=False)
-        except FileNotFoundError:
-            raise ValueError(f"no case file {self.path}") from None
-        except OSError:
-            raise ValueError(f"{self.path} is not an HDF5 file") from None
-        if self._file.attrs.get("format") != FORMAT:
+            with damage_reported(self.path):
+                self._index()
+                empty = "" if self._keys else self._why_empty()
+                if not empty:
+                    self._read_metadata()
+        except ValueError:
             self._file.close()
-            raise ValueError(f"{self.path} is not an lv-mdo case file (HDF5Recorder)")
+            raise
+        if empty:
+            self._file.close()
+            raise ValueError(f"{self.path} holds no complete case: {empty}")
+
+    def _index(self):
+        """Keys, names and sources of the complete cases; name and damage of the damaged."""
+        self._keys, self._names, self._sources = [], [], []
+        self.damaged = []  # (name, what it lacks) of each case marked complete but not whole
+        cases = self._file["cases"]
+        for key in cases:
+            attrs = cases[key].attrs
+            if not attrs.get("complete", False):
+                continue
+            damage = case_damage(cases[key])
+            if damage:
+                self.damaged.append((attrs["name"], damage))
+                continue
+            self._keys.append(key)
+            self._names.append(attrs["name"])
+            self._sources.append(attrs["source"])
+
+    def _why_empty(self):
+        """Why the file has no complete case, as text."""
+        if self.damaged:
+            name, damage = self.damaged[0]
+            return f"{len(self.damaged)} damaged (case {name} is {damage})"
+        if self._file.attrs.get("kind") != "sweep":
+            return "its run stopped (or is still running) before recording one"
+        points = self._file["points"]
+        finished = sum(bool(points[key].attrs.get("complete", False)) for key in points)
+        if not finished:
+            return "no point of the sweep has finished (it stopped, or is still running, " \
+                   "before its first point ended)"
+        return (f"none of the {finished} finished points of the sweep has one (each failed; "
+                "mdo.sweep.read_points gives their reasons)")
+
+    def _read_metadata(self):
         root = _attrs(self._file)
         # success and message; a study adds the measured optimality (see the recorder)
         self.driver_status = {"success": root.get("success"), "message": root.get("message")}
@@ -210,16 +305,12 @@ class HDF5CaseReader:
         metadata = self._file["metadata"]
         self.metadata = read_value(metadata["user"])
         self.versions = _attrs(metadata["versions"])
-        self.variables = {name: _attrs(group) for name, group in metadata["variables"].items()}
+        self.variables = _attrs_of_members(metadata["variables"])
         self.design_vars, self.constraints, self.objectives = (
-            {name: _attrs(group) for name, group in metadata[kind].items()}
-            if kind in metadata else {} for kind in ("design_vars", "constraints", "objectives"))
+            _attrs_of_members(metadata[kind]) if kind in metadata else {}
+            for kind in ("design_vars", "constraints", "objectives"))
         self._prom2abs = {meta["promoted"]: name for name, meta in self.variables.items()
                           if meta["io"] == "output"}
-        self._keys = [key for key, group in self._file["cases"].items()
-                      if group.attrs.get("complete", False)]
-        self._names = [self._file["cases"][key].attrs["name"] for key in self._keys]
-        self._sources = [self._file["cases"][key].attrs["source"] for key in self._keys]
 
     def __enter__(self):
         return self
@@ -272,7 +363,8 @@ class HDF5CaseReader:
                 if source is None or origin == source]
 
     def get_case(self, name_or_index):
-        """A case by name (the first of that name) or by index (negative: from the end)."""
+        """A complete case by name (the first of that name) or by index (negative: from the
+        end); a damaged case by name is a ValueError saying what it lacks."""
         if isinstance(name_or_index, (int, np.integer)):
             if not -len(self._keys) <= name_or_index < len(self._keys):
                 raise ValueError(f"case index {name_or_index} out of range: {self.path} "
@@ -281,8 +373,12 @@ class HDF5CaseReader:
         elif name_or_index in self._names:
             key = self._keys[self._names.index(name_or_index)]
         else:
+            damage = dict(self.damaged).get(name_or_index)
+            if damage:
+                raise ValueError(f"case {name_or_index!r} of {self.path} is damaged: {damage}")
             raise ValueError(f"no case {name_or_index!r} in {self.path}")
-        return HDF5Case(self, self._file["cases"][key])
+        with damage_reported(self.path):
+            return HDF5Case(self, self._file["cases"][key])
 
     def get_cases(self, source=None):
         """Every complete case (of one source when given), in recording order."""

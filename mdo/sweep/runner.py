@@ -8,6 +8,11 @@ a local ProcessPoolExecutor for workers > 1, or Dask distributed's executor for 
 text (with its seed) and its start only, and a pass on the results of the passes before
 it only: so the same study, plan and seed give the same numbers whatever the executor,
 the number of workers, the order of completion, or an interruption and resume.
+
+Faults: the sweep file is locked against a second writer for the whole sweep
+(mdo.recording.lock) and replaced only with overwrite=True; a Dask scheduler that does not
+answer within SCHEDULER_TIMEOUT is a ValueError naming it, before the sweep file is made;
+local workers end by themselves when their coordinator dies, even by SIGKILL.
 """
 
 import concurrent.futures
@@ -15,15 +20,20 @@ import contextlib
 import multiprocessing
 import os
 import sys
+import threading
 import time
 from dataclasses import dataclass
 
+from mdo.recording.lock import WriteLock
 from mdo.study import parse_study
 from mdo.sweep.continuation import MAX_PASSES, OWN, choose, kept_after, neighbours, restarts
 from mdo.sweep.plan import make_plan
 from mdo.sweep.point import MODES, run_point
 from mdo.sweep.sweep_file import (finish, open_sweep, read_points, read_runs, run_record,
                                   write_point, write_run)
+
+SCHEDULER_TIMEOUT = 10.0  # s to connect to a Dask scheduler before giving up
+PARENT_POLL = 0.5  # s between a local worker's checks that its coordinator lives
 
 
 class Progress:
@@ -72,7 +82,21 @@ def _study_text(study):
                 return stream.read(), os.path.splitext(os.path.basename(study))[0]
         except OSError as error:
             raise ValueError(f"cannot read study file {study}: {error.strerror}") from None
+        except UnicodeDecodeError as error:
+            raise ValueError(f"study file {study} is not text (UTF-8): {error.reason} at "
+                             f"byte {error.start}") from None
     return study, "study"
+
+
+def _end_with(coordinator):
+    """Worker initializer: end this worker as soon as its parent process, the coordinator,
+    is gone, so that a killed sweep leaves no worker computing or waiting forever."""
+    def watch():
+        while os.getppid() == coordinator:
+            time.sleep(PARENT_POLL)
+        os._exit(1)  # no one is left to take its result
+
+    threading.Thread(target=watch, name="coordinator watch", daemon=True).start()
 
 
 def _executor(workers, client, scheduler):
@@ -80,14 +104,19 @@ def _executor(workers, client, scheduler):
     if client is not None or scheduler is not None:
         if client is None:
             from dask.distributed import Client
-            client = owned = Client(scheduler)
+            try:
+                client = owned = Client(scheduler, timeout=SCHEDULER_TIMEOUT)
+            except Exception as error:  # refused, timed out, a bad address, not Dask
+                raise ValueError(f"scheduler = {scheduler!r}: no Dask scheduler answered "
+                                 f"within {SCHEDULER_TIMEOUT:g} s ({error})") from None
         else:
             owned = None
         return client.get_executor(), owned
     if workers == 1:
         return None, None
     return concurrent.futures.ProcessPoolExecutor(
-        workers, mp_context=multiprocessing.get_context("spawn")), None
+        workers, mp_context=multiprocessing.get_context("spawn"), initializer=_end_with,
+        initargs=(os.getpid(),)), None
 
 
 def _each(executor, function, calls):
@@ -134,12 +163,13 @@ def _pass(number, plan, mode, near, runs, executor, out, progress):
 
 def run_sweep(study, vary, lhs=None, seed=0, workers=1, client=None, scheduler=None,
               out="sweep.h5", resume=False, mode="optimize", continuation=True,
-              progress=True):
+              progress=True, overwrite=False):
     """Sweep study (path or text) over vary ({key: values} or ["KEY=VALUES"]), a full grid,
     or lhs Latin-hypercube points of the ranges; write every point to out. continuation:
     restart each optimisation from its neighbours' optima too, keeping the better (see
     mdo.sweep.continuation; an analysis has none). resume=True runs only what out lacks
-    (same study, vary, lhs, seed, mode and continuation)."""
+    (same study, vary, lhs, seed, mode and continuation); otherwise an existing out is a
+    ValueError unless overwrite=True."""
     if mode not in MODES:
         raise ValueError(f"mode {mode!r} is not known; allowed: {', '.join(MODES)}")
     if not isinstance(continuation, bool):
@@ -154,18 +184,15 @@ def run_sweep(study, vary, lhs=None, seed=0, workers=1, client=None, scheduler=N
     passes = MAX_PASSES if continuation and mode == "optimize" else 0
     near = neighbours(plan)
     started = time.perf_counter()
-    runs = open_sweep(out, text, name, plan, mode, seed, lhs, passes, resume)
-
-    executor, owned = _executor(workers, client, scheduler)
-    try:
-        with executor or contextlib.nullcontext():
+    with WriteLock(out):
+        executor, owned = _executor(workers, client, scheduler)
+        with owned or contextlib.nullcontext(), executor or contextlib.nullcontext():
+            runs = open_sweep(out, text, name, plan, mode, seed, lhs, passes, resume,
+                              overwrite)
             for number in range(passes + 1):
                 if not _pass(number, plan, mode, near, runs, executor, out, progress):
                     break  # the pass before changed no point
-    finally:
-        if owned is not None:
-            owned.close()
-    message = finish(out)
+        message = finish(out)
     return SweepResult(str(out), read_points(out), message, time.perf_counter() - started,
                        read_runs(out))
 

@@ -33,18 +33,22 @@ read it as is::
 The file is opened for each write and closed after it (which flushes it). A run's point
 (when kept) is written whole and marked complete before its run, and a run is complete
 last: so a sweep killed at any moment leaves a readable file, and a resumed sweep reruns
-every run without a complete record, rewriting any partly written point.
+every run without a complete record, rewriting any partly written point. The readers
+here give one ValueError naming the file when it is not a sweep file, of a newer
+sweep_version, or damaged (as mdo.recording.reader does for case files).
 """
 
+import contextlib
 import io
 import json
 import time
+from pathlib import Path
 
 import h5py
 import numpy as np
 
 from mdo.recording.hdf5_recorder import FORMAT, FORMAT_VERSION, package_versions, write_value
-from mdo.recording.reader import read_value
+from mdo.recording.reader import case_damage, damage_reported, open_case_file, read_value
 from mdo.sweep.continuation import IMPROVEMENT, OWN
 
 SWEEP_VERSION = 2
@@ -55,12 +59,30 @@ _RUN_ATTRS = ("pass", "index", "start", "status", "reason", "objective", "max_vi
 
 
 def is_sweep(path):
-    """Whether path is a sweep file (False for a case file or a non-HDF5 file)."""
+    """Whether path is a sweep file (False for a case file, or a file that is not an
+    lv-mdo file or cannot be read)."""
     try:
-        with h5py.File(path, "r", locking=False) as file:
+        with open_case_file(path) as file, damage_reported(path):
             return file.attrs.get("kind") == "sweep"
-    except OSError:
+    except ValueError:
         return False
+
+
+@contextlib.contextmanager
+def _reading(path):
+    """The sweep file at path open for reading during the block, its kind and version
+    checked, h5py's errors on damage one ValueError naming it (the block must raise no
+    ValueError of its own)."""
+    with open_case_file(path) as file:
+        with damage_reported(path):
+            kind, version = file.attrs.get("kind"), file.attrs.get("sweep_version", 1)
+        if kind != "sweep":
+            raise ValueError(f"{path} is not a sweep file")
+        if version > SWEEP_VERSION:
+            raise ValueError(f"{path} has sweep_version {version}, newer than the "
+                             f"{SWEEP_VERSION} this lv-mdo reads: read it with a newer lv-mdo")
+        with damage_reported(path):
+            yield file
 
 
 def _description(plan, mode, seed, lhs, passes):
@@ -70,12 +92,16 @@ def _description(plan, mode, seed, lhs, passes):
             "continuation_passes": int(passes), "continuation_improvement": IMPROVEMENT}
 
 
-def open_sweep(path, study_text, name, plan, mode, seed, lhs, passes, resume):
-    """Create the sweep file (resume=False) or check that it holds this very sweep
-    (resume=True, then with passes the continuation passes allowed); returns its
-    complete runs (read_runs)."""
+def open_sweep(path, study_text, name, plan, mode, seed, lhs, passes, resume,
+               overwrite=False):
+    """Create the sweep file (resume=False; an existing file is a ValueError unless
+    overwrite=True) or check that it holds this very sweep (resume=True, then with passes
+    the continuation passes allowed); returns its complete runs (read_runs)."""
     sweep = _description(plan, mode, seed, lhs, passes)
     if not resume:
+        if not overwrite and Path(path).exists():
+            raise ValueError(f"{path} exists: pass overwrite=True to replace it, "
+                             "resume=True to finish the sweep it holds, or choose another file")
         with h5py.File(path, "w") as file:
             file.attrs.update(format=FORMAT, format_version=FORMAT_VERSION, kind="sweep",
                               sweep_version=SWEEP_VERSION,
@@ -87,9 +113,9 @@ def open_sweep(path, study_text, name, plan, mode, seed, lhs, passes, resume):
             for group in ("cases", "points", "runs"):
                 file.create_group(group)
         return []
-    if not is_sweep(path):
-        raise ValueError(f"resume: {path} is not a sweep file")
-    with h5py.File(path, "r", locking=False) as file:
+    if not Path(path).exists():
+        raise ValueError(f"resume=True, but there is no sweep file {path} to resume")
+    with _reading(path) as file:
         stored = read_value(file["metadata/user"])
     same = stored["study"] == study_text and {
         key: np.asarray(value).tolist() for key, value in stored["sweep"].items()} == {
@@ -161,12 +187,18 @@ def write_run(path, run):
         group.attrs["complete"] = True
 
 
+def _members(group):
+    """The members of an HDF5 group, indexed one by one (h5py's values() gives None for
+    a member it cannot open, where indexing raises)."""
+    return [group[key] for key in group]
+
+
 def read_runs(path):
     """The complete runs of a sweep file, by pass, point and start."""
     runs = []
-    with h5py.File(path, "r", locking=False) as file:
-        for folder in file["runs"].values():
-            for group in folder.values():
+    with _reading(path) as file:
+        for folder in _members(file["runs"]):
+            for group in _members(folder):
                 if not group.attrs.get("complete", False):
                     continue
                 run = {name: group.attrs[name] for name in _RUN_ATTRS}
@@ -196,10 +228,12 @@ def finish(path):
 def read_points(path):
     """The complete points of a sweep file, by index: their attributes, inputs and history
     (pass and start too; a version-1 file, before continuation, reads as pass 0 from the
-    own start)."""
+    own start), and has_case: whether the point's case is complete (see
+    mdo.recording.reader; a damaged case is not)."""
     rows = []
-    with h5py.File(path, "r", locking=False) as file:
-        for group in file["points"].values():
+    with _reading(path) as file:
+        for key in file["points"]:
+            group = file["points"][key]
             if not group.attrs.get("complete", False):
                 continue
             row = {name: group.attrs[name] for name in _POINT_ATTRS}
@@ -209,6 +243,8 @@ def read_points(path):
                    for name, value in row.items()}
             row["inputs"] = read_value(group["inputs"])
             row["history"] = read_value(group["history"])
-            row["has_case"] = f"cases/{group.name.rsplit('/', 1)[1]}" in file
+            case = file["cases"][key] if key in file["cases"] else None
+            row["has_case"] = (case is not None and bool(case.attrs.get("complete", False))
+                               and not case_damage(case))
             rows.append(row)
     return sorted(rows, key=lambda row: row["index"])
