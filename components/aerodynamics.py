@@ -18,7 +18,7 @@ trajectory, which interpolates it.
 """
 
 import numpy as np
-import openmdao.api as om
+from components import openmdao_classes as om
 
 from components.checks import require_choice, require_in_range, require_positive
 

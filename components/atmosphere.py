@@ -20,7 +20,7 @@ from functools import cache
 from typing import NamedTuple
 
 import numpy as np
-import openmdao.api as om
+from components import openmdao_classes as om
 from scipy.integrate import cumulative_simpson
 from scipy.interpolate import CubicSpline
 

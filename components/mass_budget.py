@@ -70,7 +70,7 @@ showed about the items, checked one by one on the big stages:
 from typing import NamedTuple
 
 import numpy as np
-import openmdao.api as om
+from components import openmdao_classes as om
 
 from components.checks import require_at_least, require_in_range, require_positive
 from components.propellants import PROPELLANTS, propellant

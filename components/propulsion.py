@@ -14,7 +14,7 @@ M = 7.81e-4 T + 3.37e-5 T sqrt(eps) + 59 kg, with T the vacuum thrust in N.
 from typing import NamedTuple
 
 import numpy as np
-import openmdao.api as om
+from components import openmdao_classes as om
 
 from components.checks import require_choice, require_in_range, require_positive
 from components.constants import SEA_LEVEL_PRESSURE, STANDARD_GRAVITY  # noqa: F401 (API)

@@ -13,7 +13,7 @@ The last stage is sized one of two ways (option `sizing`):
   feedback loop closed by NonlinearBlockGS on this group, converged tightly.
 """
 
-import openmdao.api as om
+from components import openmdao_classes as om
 
 from components.aerodynamics import MACH_GRID, NOSE_SHAPES, AerodynamicsComp
 from components.mass_budget import VehicleMassComp

@@ -1,11 +1,19 @@
-"""PNG figures of an ascent time history, one per quantity, with the flight arcs marked."""
+"""PNG figures of an ascent and of a recorded case (its ascent, mass breakdown per stage
+and the driver history); the one library module besides mdo.sweep.plots that imports
+matplotlib, so import it only to draw.
+
+A folder or file that cannot be written is a ValueError naming it and why.
+"""
 
 from pathlib import Path
 
 import numpy as np
+from matplotlib import colormaps
 from matplotlib.figure import Figure
 
 from components.propulsion import STANDARD_GRAVITY
+from mdo.cases import mass_breakdown, select_case
+from mdo.recording.reader import case_reader
 
 # file name, y label, function of the history giving (x, y), x label
 _FIGURES = (
@@ -24,6 +32,26 @@ _FIGURES = (
 )
 
 
+def figure_folder(directory):
+    """directory as a Path, created if it is missing."""
+    directory = Path(directory)
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise ValueError(f"cannot make the figure folder {directory}: "
+                         f"{error.strerror}") from None
+    return directory
+
+
+def save_figure(figure, path):
+    """Write figure as a PNG file at path; returns path."""
+    try:
+        figure.savefig(path, dpi=110)
+    except OSError as error:
+        raise ValueError(f"cannot write the figure {path}: {error.strerror}") from None
+    return path
+
+
 def _arc_spans(arcs):
     """(name, first index, last index) of each run of equal arc names."""
     spans, start = [], 0
@@ -36,8 +64,7 @@ def _arc_spans(arcs):
 
 def plot_ascent(history, directory, title=""):
     """Write the ascent figures into directory; returns the paths written."""
-    directory = Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
+    directory = figure_folder(directory)
     paths = []
     for name, label, data, x_label in _FIGURES:
         figure = Figure(figsize=(7.0, 4.2), layout="constrained")
@@ -50,7 +77,57 @@ def plot_ascent(history, directory, title=""):
         axes.set_title(title)
         axes.grid(True, alpha=0.3)
         axes.legend(fontsize="small")
-        path = directory / f"{name}.png"
-        figure.savefig(path, dpi=110)
-        paths.append(path)
+        paths.append(save_figure(figure, directory / f"{name}.png"))
+    return paths
+
+
+def _plot_masses(stages, path):
+    figure = Figure(figsize=(7.0, 4.2), layout="constrained")
+    axes = figure.subplots()
+    names = list(stages)
+    bottom = np.zeros(len(names))
+    parts = sorted({part for masses in stages.values() for part in masses})
+    colours = colormaps["tab20"]
+    for number, part in enumerate(parts):
+        heights = np.array([stages[stage].get(part, 0.0) for stage in names])
+        axes.bar(names, heights, bottom=bottom, label=part.removesuffix("_mass"),
+                 color=colours(number % 20))
+        bottom += heights
+    axes.set_ylabel("mass (kg)")
+    axes.set_title("mass breakdown per stage")
+    axes.legend(fontsize="small")
+    return save_figure(figure, path)
+
+
+def _plot_history(cases, path):
+    figure = Figure(figsize=(7.0, 5.0), layout="constrained")
+    objective_axes, violation_axes = figure.subplots(2, 1, sharex=True)
+    counters = [case.counter for case in cases]
+    for name in cases[-1].get_objectives():
+        objective_axes.plot(counters, [float(np.ravel(case.get_objectives()[name])[0])
+                                       for case in cases], marker=".", label=name)
+    objective_axes.set_ylabel("objective")
+    objective_axes.legend(fontsize="small")
+    violation_axes.plot(counters, [case.max_violation() for case in cases], marker=".")
+    violation_axes.set_ylabel("max constraint violation (relative)")
+    violation_axes.set_xlabel("case counter")
+    for axes in (objective_axes, violation_axes):
+        axes.grid(True, alpha=0.3)
+    return save_figure(figure, path)
+
+
+def plot_case(path, case=None, out=".", history=True):
+    """Ascent, mass breakdown and (with history) the optimisation history of a recorded
+    case as PNG files in out; returns their paths. case: index or name, default the last."""
+    out = figure_folder(out)
+    with case_reader(path) as reader:
+        chosen = select_case(reader, case)
+        ascent = chosen.trajectory()
+        paths = plot_ascent(ascent, out, title=chosen.name) if ascent else []
+        stages = mass_breakdown(chosen)
+        if stages:
+            paths.append(_plot_masses(stages, out / "mass_breakdown.png"))
+        if history:
+            paths.append(_plot_history(reader.get_cases(source=chosen.source),
+                                       out / "history.png"))
     return paths

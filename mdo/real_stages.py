@@ -12,7 +12,7 @@ not published falls back to that MER). Everything else is the model's prediction
 
 from typing import NamedTuple
 
-import openmdao.api as om
+from components import openmdao_classes as om
 
 from components.validation_data import read_rows
 from mdo.stage import StageGroup, StageSpec

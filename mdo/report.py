@@ -30,7 +30,7 @@ _VEHICLE_ROWS = (
     ("lift-off thrust/weight", "lift_off_thrust_to_weight", None, "{:.3f}"),
     ("vehicle length", "geometry.length", "m", "{:.2f}"),
     ("fineness ratio", "aero.fineness_ratio", None, "{:.2f}"),
-    ("pitch-over", "trajectory.pitch_over_used", "deg", "{:.3f}"),
+    ("pitch-over", "pitch_over", "deg", "{:.3f}"),
     ("last burn", "trajectory.last_burn_duration", "s", "{:.2f}"),
     ("coast", "trajectory.coast_duration", "s", "{:.2f}"),
     ("last-stage propellant used", "trajectory.last_stage_propellant_used", "kg", "{:.1f}"),

@@ -8,7 +8,7 @@ discipline demo and the real-stage validation wire stages the same way.
 
 from dataclasses import dataclass
 
-import openmdao.api as om
+from components import openmdao_classes as om
 
 from components.mass_budget import TVC_MASS_RELATIONS, StageMassComp
 from components.propellants import PROPELLANTS

@@ -16,9 +16,9 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
-import openmdao.api as om
+from components import openmdao_classes as om
 
-from components.propulsion import STANDARD_GRAVITY
+from components.propulsion import STANDARD_GRAVITY, engine_performance
 from components.trajectory.vehicle import FlightPlan, Mission
 from mdo.checked_optimum import multistart, optimise, set_design
 from mdo.launch_vehicle import DEFAULT_SIZING, SIZINGS, LaunchVehicle
@@ -208,7 +208,23 @@ def _stages(data, sizing):
         raise ValueError("a study needs two or more [[stage]] tables")
     parsed = [_stage(table, f"stage[{i + 1}]", i == len(tables) - 1 and sizing == "sized")
               for i, table in enumerate(tables)]
+    _require_sea_level_thrust(*parsed[0])
     return tuple(spec for spec, _ in parsed), [quantities for _, quantities in parsed]
+
+
+def _require_sea_level_thrust(spec, quantities):
+    """A first-stage engine fixed (not designed) so that its nozzle's exit pressure force
+    exceeds its vacuum thrust at sea level is an input error: it cannot lift off."""
+    keys = ("chamber_pressure", "mixture_ratio", "expansion_ratio")
+    if any(quantities[key].is_design_variable for key in keys):
+        return  # the optimiser moves it; the thrust-to-weight constraint guards lift-off
+    pressure, ratio, expansion = (quantities[key].value for key in keys)
+    isp_sl = engine_performance(spec.propellant, pressure, ratio, expansion, spec.cycle).isp_sl
+    if isp_sl <= 0.0:
+        raise ValueError(f"stage[1]: chamber_pressure = {pressure:g} Pa with expansion_ratio = "
+                         f"{expansion:g} leaves no thrust at sea level (sea-level Isp "
+                         f"{float(isp_sl):.0f} s): lower the expansion ratio or raise the "
+                         "chamber pressure")
 
 
 def _constraints(data, sizing):
@@ -283,6 +299,8 @@ def load_study(path):
             text = stream.read()
     except OSError as error:
         raise ValueError(f"cannot read study file {path}: {error.strerror}") from None
+    except UnicodeDecodeError:
+        raise ValueError(f"study file {path} is not UTF-8 text (TOML)") from None
     return parse_study(text, str(path))
 
 
@@ -371,21 +389,62 @@ class StudyResult:
     starts: list = field(default_factory=list)  # multistart: objective, passed per start
 
 
-def run_study(study, out=None, start=None, progress=None):
+def _recorder(study, path, overwrite):
+    """The HDF5Recorder of a run (None without a path); its folder made."""
+    if not path:
+        return None
+    try:
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise ValueError(f"cannot record to {path}: {error.strerror}") from None
+    return HDF5Recorder(path, metadata={"study": study.text, "name": study.name},
+                        overwrite=overwrite)
+
+
+def _verdict(outcome):
+    """The one-line message of a run: SUCCESS only at a checked optimum."""
+    starts = (f"best of {len(outcome.starts)} Latin-hypercube starts "
+              f"({sum(start['passed'] for start in outcome.starts)} checked optima); "
+              if outcome.starts else "")
+    return (f"{'SUCCESS' if outcome.success else 'NOT OPTIMAL'}: "
+            f"{outcome.optimality.describe()}; {starts}{outcome.runs} driver run(s), "
+            f"the driver's last word: {outcome.driver_message or 'none'}")
+
+
+def _optimised(study, problem_of, start, printer):
+    """(problem, Outcome): the study's driver run to a checked optimum."""
+    problem = problem_of(study)
+    if start:
+        set_design(problem, start)
+    name = study.driver.get("name", "SLSQP")
+    if name == "multistart":
+        return problem, multistart(problem, int(study.driver.get("starts", 8)),
+                                   int(study.driver.get("seed", 0)), printer)
+    if name == "SLSQP":
+        return problem, optimise(problem, printer)
+    problem.run_driver()  # differential evolution, then the polish from its best design
+    best = problem.driver.get_design_var_values(driver_scaling=False)
+    problem.cleanup()
+    problem = problem_of(replace(study, driver={**study.driver, "name": "SLSQP"}))
+    set_design(problem, best)
+    outcome = optimise(problem, printer)
+    outcome.runs += 1
+    return problem, outcome
+
+
+def run_study(study, out=None, start=None, progress=None, overwrite=False):
     """Run the study's driver to a checked optimum; record every case to `out` (or the
-    study's file). start: design variables to start from (name -> value in the units of
-    the design variable), e.g. a neighbouring sweep point's optimum. progress: a stream
-    that gets one line per driver iteration (None: quiet).
+    study's file), which must not exist unless overwrite=True. start: design variables
+    to start from (name -> value in the units of the design variable), e.g. a
+    neighbouring sweep point's optimum. progress: a stream that gets one line per driver
+    iteration (None: quiet).
 
     SLSQP runs with restarts (`mdo.checked_optimum.optimise`); multistart from a Latin
     hypercube (`multistart`); differential evolution, then the same SLSQP polish from
     its best design, in a second problem recorded to the same file."""
     path = out or study.recording
-    recorder = None
-    if path:
-        Path(path).parent.mkdir(parents=True, exist_ok=True)
-        recorder = HDF5Recorder(path, metadata={"study": study.text, "name": study.name})
-    counts = []  # (solves, swarm searches) of each problem's trajectory before its run
+    recorder = _recorder(study, path, overwrite)
+    counts = []  # (trajectory, solves, swarm searches) of each problem before its run
     printer = DriverProgress(progress, lambda: sum(
         trajectory.solves - solves for trajectory, solves, _ in counts)) \
         if progress is not None else None
@@ -399,37 +458,19 @@ def run_study(study, out=None, start=None, progress=None):
         problem.final_setup()  # the driver knows its design variables from here on
         return problem
 
-    problem = problem_of(study)
-    if start:
-        set_design(problem, start)
     started = time.perf_counter()
-    name = study.driver.get("name", "SLSQP")
-    if name == "multistart":
-        outcome = multistart(problem, int(study.driver.get("starts", 8)),
-                             int(study.driver.get("seed", 0)), printer)
-    elif name == "SLSQP":
-        outcome = optimise(problem, printer)
-    else:
-        problem.run_driver()
-        best = problem.driver.get_design_var_values(driver_scaling=False)
+    try:
+        problem, outcome = _optimised(study, problem_of, start, printer)
+        message = _verdict(outcome)
+        if recorder is not None:
+            recorder.set_driver_status(outcome.success, message, optimality=outcome.optimality,
+                                       runs=outcome.runs)
         problem.cleanup()
-        problem = problem_of(replace(study, driver={**study.driver, "name": "SLSQP"}))
-        set_design(problem, best)
-        outcome = optimise(problem, printer)
-        outcome.runs += 1
-    wall = time.perf_counter() - started
-    verdict = outcome.optimality
-    starts = (f"best of {len(outcome.starts)} Latin-hypercube starts "
-              f"({sum(start['passed'] for start in outcome.starts)} checked optima); "
-              if outcome.starts else "")
-    message = (f"{'SUCCESS' if outcome.success else 'NOT OPTIMAL'}: {verdict.describe()}; "
-               f"{starts}{outcome.runs} driver run(s), the driver's last word: "
-               f"{outcome.driver_message or 'none'}")
-    if recorder is not None:
-        recorder.set_driver_status(outcome.success, message, optimality=verdict,
-                                   runs=outcome.runs)
-    problem.cleanup()
-    return StudyResult(problem, outcome.success, message, path, wall,
+    finally:
+        if recorder is not None:
+            recorder.close()  # the write lock goes with the run, even one that raised
+    return StudyResult(problem, outcome.success, message, path,
+                       time.perf_counter() - started,
                        sum(t.solves - solves for t, solves, _ in counts),
                        sum(t.swarm_searches - searches for t, _, searches in counts),
-                       verdict, outcome.runs, outcome.starts)
+                       outcome.optimality, outcome.runs, outcome.starts)

@@ -1,14 +1,19 @@
-"""Read a vehicle file (TOML) for `mdo fly`: mission, flight plan, drag, stages.
+"""The vehicle file (TOML) of `mdo fly`: mission, flight plan, drag and stages, read and
+written in this one module so that the format has a single definition.
 
-Every key is checked: an unknown key, a missing one or a value of the wrong kind is a
-ValueError naming it. Degrees in the file, radians inside.
+Reading checks every key: an unknown key, a missing one or a value of the wrong kind is a
+ValueError naming it. Degrees in the file, radians inside. Writing turns the tables of
+`components.trajectory.vehicle.vehicle_tables` (what a recorded case holds) into the
+text that reading accepts.
 """
 
 import tomllib
 
 import numpy as np
 
+from components.constants import SEA_LEVEL_PRESSURE
 from components.trajectory.vehicle import FlightPlan, Mission, Stage, Vehicle
+from mdo.toml_writer import to_toml
 
 _SECTIONS = {
     "mission": {"payload_mass": True, "orbit_altitude": True, "latitude": False,
@@ -20,6 +25,7 @@ _SECTIONS = {
               "exit_area": False, "fairing_mass": False},
 }
 _TOP = {"name", "mission", "trajectory", "aerodynamics", "stage"}
+_STAGE_NUMBERS = ("propellant_mass", "inert_mass", "thrust_vac", "isp_vac", "exit_area")
 
 
 def _check_keys(where, table, allowed):
@@ -45,72 +51,88 @@ def _flag(where, value):
     return value
 
 
-def parse_vehicle(data):
-    """(name, Vehicle, Mission, FlightPlan) from the parsed TOML of a vehicle file."""
+def _check_top(data):
+    """The top-level keys: known ones only, and the sections every vehicle needs."""
     for key in data:
         if key not in _TOP:
             raise ValueError(f"unknown key {key}; allowed: {', '.join(sorted(_TOP))}")
-    for section in ("mission", "aerodynamics", "stage"):
+    for section in ("mission", "aerodynamics"):
         if section not in data:
-            raise ValueError(f"missing section [{section}]" if section != "stage"
-                             else "missing [[stage]] tables")
-    mission_table = data["mission"]
-    _check_keys("mission", mission_table, _SECTIONS["mission"])
-    trajectory = data.get("trajectory", {})
-    _check_keys("trajectory", trajectory, _SECTIONS["trajectory"])
-    aero = data["aerodynamics"]
-    _check_keys("aerodynamics", aero, _SECTIONS["aerodynamics"])
-    stages_table = data["stage"]
-    if not isinstance(stages_table, list):
-        raise ValueError("stage must be an array of tables ([[stage]])")
+            raise ValueError(f"missing section [{section}]")
+    if "stage" not in data:
+        raise ValueError("missing [[stage]] tables")
+    name = data.get("name", "vehicle")
+    if not isinstance(name, str):
+        raise ValueError(f"name = {name!r} must be a string")
+    return name
 
-    mission = Mission(_number("mission.orbit_altitude", mission_table["orbit_altitude"]),
-                      _number("mission.latitude", mission_table.get("latitude", 0.0)),
-                      _flag("mission.earth_rotation",
-                            mission_table.get("earth_rotation", False)))
-    pitch = trajectory.get("pitch_over")
-    plan = FlightPlan(
-        _number("trajectory.vertical_time", trajectory.get("vertical_time", 10.0)),
-        None if pitch is None else _number("trajectory.pitch_over", pitch),
-        _flag("trajectory.coast", trajectory.get("coast", True)),
-        int(_number("trajectory.gravity_turn_stages",
-                    trajectory.get("gravity_turn_stages", 1))))
 
-    if ("reference_area" in aero) == ("diameter" in aero):
+def _mission(table):
+    _check_keys("mission", table, _SECTIONS["mission"])
+    return Mission(_number("mission.orbit_altitude", table["orbit_altitude"]),
+                   _number("mission.latitude", table.get("latitude", 0.0)),
+                   _flag("mission.earth_rotation", table.get("earth_rotation", False)))
+
+
+def _flight_plan(table):
+    _check_keys("trajectory", table, _SECTIONS["trajectory"])
+    pitch = table.get("pitch_over")
+    return FlightPlan(
+        _number("trajectory.vertical_time", table.get("vertical_time", 10.0)),
+        None if pitch is None else np.radians(_number("trajectory.pitch_over", pitch)),
+        _flag("trajectory.coast", table.get("coast", FlightPlan.coast)),
+        int(_number("trajectory.gravity_turn_stages", table.get("gravity_turn_stages", 1))))
+
+
+def _aerodynamics(table):
+    """(reference area, Cd table, Mach table) of the [aerodynamics] section."""
+    _check_keys("aerodynamics", table, _SECTIONS["aerodynamics"])
+    if ("reference_area" in table) == ("diameter" in table):
         raise ValueError("aerodynamics needs exactly one of reference_area or diameter")
-    area = (_number("aerodynamics.reference_area", aero["reference_area"])
-            if "reference_area" in aero
-            else np.pi / 4.0 * _number("aerodynamics.diameter", aero["diameter"]) ** 2)
-    cd = aero["cd"]
-    if isinstance(cd, list):
-        if "mach" not in aero or not isinstance(aero["mach"], list):
-            raise ValueError("aerodynamics.cd is a list: aerodynamics.mach must list the "
-                             "Mach numbers")
-        cd_values = np.array([_number("aerodynamics.cd", c) for c in cd])
-        mach = np.array([_number("aerodynamics.mach", m) for m in aero["mach"]])
-    else:
-        cd_values = np.array([_number("aerodynamics.cd", cd)])
-        mach = np.array([0.0])
+    area = (_number("aerodynamics.reference_area", table["reference_area"])
+            if "reference_area" in table
+            else np.pi / 4.0 * _number("aerodynamics.diameter", table["diameter"]) ** 2)
+    cd = table["cd"]
+    if not isinstance(cd, list):
+        return area, np.array([_number("aerodynamics.cd", cd)]), np.array([0.0])
+    if not isinstance(table.get("mach"), list):
+        raise ValueError("aerodynamics.cd is a list: aerodynamics.mach must list the "
+                         "Mach numbers")
+    return (area, np.array([_number("aerodynamics.cd", c) for c in cd]),
+            np.array([_number("aerodynamics.mach", m) for m in table["mach"]]))
 
+
+def _stages(tables):
+    """(stages, fairing mass) of the [[stage]] tables; only the first carries a fairing."""
+    if not isinstance(tables, list):
+        raise ValueError("stage must be an array of tables ([[stage]])")
     stages = []
-    for i, table in enumerate(stages_table):
+    for i, table in enumerate(tables):
         where = f"stage[{i + 1}]"
         _check_keys(where, table, _SECTIONS["stage"])
         if i > 0 and "fairing_mass" in table:
             raise ValueError(f"{where}.fairing_mass: the fairing is dropped with the first "
                              "stage, so only stage[1] may carry it")
-        stages.append(Stage(*(_number(f"{where}.{key}", table.get(key, 0.0)) for key in
-                              ("propellant_mass", "inert_mass", "thrust_vac", "isp_vac",
-                               "exit_area")), name=f"stage {i + 1}"))
-    fairing = _number("stage[1].fairing_mass", stages_table[0].get("fairing_mass", 0.0)) \
-        if stages_table else 0.0
-    vehicle = Vehicle(tuple(stages), _number("mission.payload_mass",
-                                             mission_table["payload_mass"]),
-                      area, cd_values, mach, fairing)
-    name = data.get("name", "vehicle")
-    if not isinstance(name, str):
-        raise ValueError(f"name = {name!r} must be a string")
-    return name, vehicle, mission, plan
+        stages.append(Stage(*(_number(f"{where}.{key}", table.get(key, 0.0))
+                              for key in _STAGE_NUMBERS), name=f"stage {i + 1}"))
+    fairing = (_number("stage[1].fairing_mass", tables[0].get("fairing_mass", 0.0))
+               if tables else 0.0)
+    if stages and stages[0].thrust_vac <= SEA_LEVEL_PRESSURE * stages[0].exit_area:
+        raise ValueError(f"stage[1].exit_area = {stages[0].exit_area:g} m^2 leaves no thrust "
+                         f"at sea level: it must be below thrust_vac / {SEA_LEVEL_PRESSURE:g} Pa"
+                         f" = {stages[0].thrust_vac / SEA_LEVEL_PRESSURE:.4g} m^2")
+    return tuple(stages), fairing
+
+
+def parse_vehicle(data):
+    """(name, Vehicle, Mission, FlightPlan) from the parsed TOML of a vehicle file."""
+    name = _check_top(data)
+    mission = _mission(data["mission"])
+    plan = _flight_plan(data.get("trajectory", {}))
+    area, cd, mach = _aerodynamics(data["aerodynamics"])
+    stages, fairing = _stages(data["stage"])
+    payload = _number("mission.payload_mass", data["mission"]["payload_mass"])
+    return name, Vehicle(stages, payload, area, cd, mach, fairing), mission, plan
 
 
 def load_vehicle(path):
@@ -122,4 +144,14 @@ def load_vehicle(path):
         raise ValueError(f"cannot read vehicle file {path}: {error.strerror}") from None
     except tomllib.TOMLDecodeError as error:
         raise ValueError(f"vehicle file {path} is not valid TOML: {error}") from None
+    except UnicodeDecodeError:
+        raise ValueError(f"vehicle file {path} is not UTF-8 text (TOML)") from None
     return parse_vehicle(data)
+
+
+def vehicle_toml(tables, comment=""):
+    """The text of a vehicle file holding tables (as vehicle_tables gives them), after a
+    `# comment` line when comment is given; checked to read back with parse_vehicle."""
+    text = to_toml(tables)
+    parse_vehicle(tomllib.loads(text))
+    return (f"# {comment}\n" if comment else "") + text

@@ -12,9 +12,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from mdo.case_commands import plot_case
-from mdo.report import design_report
-from mdo.study import load_study, run_study
+from mdo.api import design_report, load_study, plot_case, run_study
 
 HERE = Path(__file__).resolve().parent
 RESULTS = Path("results")
@@ -25,8 +23,8 @@ def main(path=HERE / "small_launcher.toml", quiet=False):
     study = load_study(path)
     RESULTS.mkdir(exist_ok=True)
     recording = RESULTS / f"{study.name}.h5"
-    recording.unlink(missing_ok=True)  # a fresh record of this run
-    result = run_study(study, str(recording), progress=None if quiet else sys.stderr)
+    result = run_study(study, str(recording), progress=None if quiet else sys.stderr,
+                       overwrite=True)  # a fresh record of this run
     print(f"{study.name}: {len(study.stages)} stages, {study.payload_mass:g} kg to "
           f"{study.mission.orbit_altitude / 1e3:g} km from latitude {study.mission.latitude:g} "
           f"deg; optimised in {result.wall_time:.1f} s with {result.trajectory_solves} "

@@ -1,44 +1,113 @@
-"""`mdo cases`, `mdo show` and `mdo plot` on a recorded SLSQP study, through mdo.cli.main."""
+"""The `mdo` commands on files, through mdo.cli.main: `mdo cases`, `mdo show` and `mdo plot`
+on a recorded SLSQP run, and the output files of `optimize`, `sweep` and `plot`, which are
+never written over by accident and, when they cannot be written, give one line and exit 2."""
 
 import json
 import tomllib
+from pathlib import Path
 
+import numpy as np
+import openmdao.api as om
 import pytest
 
-from mdo import cli
-from mdo.case_commands import to_toml
-from mdo.vehicle_file import parse_vehicle
-from tests.test_recording import VEHICLE, build_problem, run_study
+from mdo.api import HDF5Recorder, parse_vehicle, read_points
+from mdo.cli import main
+from mdo.toml_writer import to_toml
+
+ROOT = Path(__file__).resolve().parent.parent
+VEHICLE = tomllib.loads((ROOT / "examples" / "two_stage.toml").read_text())
+STUDY = ROOT / "studies" / "small_launcher.toml"
 
 
-@pytest.fixture
-def mdo():
-    """The `mdo` entry point, with the case subcommands registered."""
-    return cli.main
+class FlightComp(om.ExplicitComponent):
+    """A stand-in for the trajectory component: a margin, and an ascent and a vehicle as
+    recorded extras."""
+
+    def setup(self):
+        self.add_input("x", units="m")
+        self.add_output("margin", units="kg")
+        self.declare_partials("margin", "x", val=10.0)
+
+    def compute(self, inputs, outputs):
+        outputs["margin"] = 10.0 * inputs["x"]
+
+    def recorded_extras(self):
+        t = np.linspace(0.0, 100.0, 20)
+        history = {key: t + number for number, key in enumerate(
+            ("x", "h", "v", "gamma", "mass", "alpha", "q", "axial_acceleration"))}
+        history["t"] = t
+        history["arc"] = np.array(["vertical"] * 5 + ["gravity turn"] * 15)
+        return {"trajectory": history, "vehicle": VEHICLE}
+
+
+def build_problem(path, record_on="driver"):
+    """min y = (x-3)^2 + 2|z|^2 (kg) with x + z0 <= 2 m (200 cm) and z1 = 0.25 m, two stage
+    mass groups and the flight stand-in, recorded on the driver or the problem."""
+    problem = om.Problem(reports=False)
+    model = problem.model
+    model.add_subsystem("objective", om.ExecComp(
+        "y = (x - 3.0)**2 + 2.0*(z[0]**2 + z[1]**2)", x={"units": "m"},
+        z={"units": "m", "shape": (2,)}, y={"units": "kg"}), promotes=["*"])
+    model.add_subsystem("constraints", om.ExecComp(
+        ["g = x + z[0]", "h = z[1]"], x={"units": "m"}, z={"units": "m", "shape": (2,)},
+        g={"units": "m"}, h={"units": "m"}), promotes=["*"])
+    for number in (1, 2):
+        model.add_subsystem(f"stage{number}", om.Group()).add_subsystem("mass", om.ExecComp(
+            ["oxidizer_tank_mass = 100.0 + 10.0*x**2", f"engine_mass = {50.0 * number} + 5.0*x"],
+            x={"units": "m"}, oxidizer_tank_mass={"units": "kg"}, engine_mass={"units": "kg"}))
+        model.connect("x", f"stage{number}.mass.x")
+    model.add_subsystem("flight", FlightComp(), promotes=["*"])
+    model.add_design_var("x", lower=-5.0, upper=10.0, ref=2.0)
+    model.add_design_var("z", lower=-100.0, upper=100.0, units="cm")
+    model.add_objective("y")
+    model.add_constraint("g", upper=200.0, units="cm")
+    model.add_constraint("h", equals=0.25)
+    model.add_constraint("margin", lower=0.0)  # a response, so the driver runs FlightComp
+    problem.driver = om.ScipyOptimizeDriver(optimizer="SLSQP", tol=1e-10)
+    requester = problem.driver if record_on == "driver" else problem
+    requester.add_recorder(HDF5Recorder(path))
+    requester.recording_options["includes"] = ["*"]
+    problem.setup()
+    problem.set_val("x", 4.0)
+    problem.set_val("z", [0.1, 0.0])
+    return problem
 
 
 @pytest.fixture(scope="module")
 def study(tmp_path_factory):
     path = tmp_path_factory.mktemp("commands") / "study.h5"
-    run_study(path)
+    problem = build_problem(path)
+    problem.run_driver()
+    problem.cleanup()
     return str(path)
 
 
-def test_cases_lists_every_case_with_objective_and_feasibility(mdo, study, capsys):
-    assert mdo(["cases", study, "--json"]) == 0
+def one_line_exit_2(argv, capsys, *messages):
+    """Run mdo with argv: exit status 2, nothing on stdout, one line on stderr holding
+    each message."""
+    assert main(argv) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and len(captured.err.strip().splitlines()) == 1
+    for message in messages:
+        assert message in captured.err
+    return captured.err
+
+
+def test_cases_lists_every_case_with_objective_and_feasibility(study, capsys):
+    assert main(["cases", study, "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     rows = data["cases"]
     assert [row["index"] for row in rows] == list(range(len(rows)))
     assert rows[0]["name"] == "rank0:ScipyOptimize_SLSQP|0" and not rows[0]["feasible"]
     assert rows[-1]["feasible"] and rows[-1]["objectives"]["y"] == pytest.approx([19.0 / 24.0])
     assert data["driver_status"] == {"success": True, "message": "SUCCESS"}
-    assert mdo(["cases", study]) == 0
+    assert main(["cases", study]) == 0
     out = capsys.readouterr().out
     assert "rank0:ScipyOptimize_SLSQP|0" in out and "driver: success" in out
 
 
-def test_show_prints_driver_quantities_with_units_bounds_and_activity(mdo, study, capsys):
-    assert mdo(["show", study, "--json"]) == 0
+def test_show_prints_driver_quantities_with_units_bounds_and_activity(study, capsys):
+    assert main(["show", study, "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["design_vars"]["z"]["units"] == "cm"
     assert data["design_vars"]["z"]["lower"] == -100.0
@@ -49,18 +118,18 @@ def test_show_prints_driver_quantities_with_units_bounds_and_activity(mdo, study
     assert data["objectives"]["y"]["units"] == "kg"
     assert data["outputs"]["stage1.mass.engine_mass"]["units"] == "kg"
     assert "x" not in data["outputs"] and data["feasible"]
-    assert mdo(["show", study, "0", "--json"]) == 0
+    assert main(["show", study, "0", "--json"]) == 0
     first = json.loads(capsys.readouterr().out)
     assert first["counter"] == 1 and not first["constraints"]["g"]["satisfied"]
-    assert mdo(["show", study, "rank0:ScipyOptimize_SLSQP|1"]) == 0
+    assert main(["show", study, "rank0:ScipyOptimize_SLSQP|1"]) == 0
     out = capsys.readouterr().out
     assert "design vars:" in out and "cm" in out and "VIOLATED" in out
 
 
-def test_show_vehicle_toml_reads_back_as_a_vehicle_file(mdo, study, capsys):
-    assert mdo(["show", study, "-1", "--vehicle-toml"]) == 0
+def test_show_vehicle_toml_reads_back_as_a_vehicle_file(study, capsys):
+    assert main(["show", study, "-1", "--vehicle-toml"]) == 0
     text = capsys.readouterr().out
-    assert tomllib.loads(text) == VEHICLE
+    assert text.startswith("# vehicle of case") and tomllib.loads(text) == VEHICLE
     name, vehicle, mission, plan = parse_vehicle(tomllib.loads(text))
     assert name == VEHICLE["name"] and len(vehicle.stages) == 2
 
@@ -72,8 +141,8 @@ def test_toml_writer_covers_nested_tables_and_arrays_of_tables():
                                             if value is not None}
 
 
-def test_plot_writes_ascent_mass_and_history_figures(mdo, study, tmp_path, capsys):
-    assert mdo(["plot", study, "--out", str(tmp_path)]) == 0
+def test_plot_writes_ascent_mass_and_history_figures(study, tmp_path, capsys):
+    assert main(["plot", study, "--out", str(tmp_path)]) == 0
     printed = capsys.readouterr().out.splitlines()
     names = {path.name for path in tmp_path.iterdir()}
     assert {"altitude_downrange.png", "velocity.png", "mass.png", "mass_breakdown.png",
@@ -81,9 +150,9 @@ def test_plot_writes_ascent_mass_and_history_figures(mdo, study, tmp_path, capsy
     assert len(printed) == len(names)
 
 
-def test_bad_file_case_or_missing_vehicle_is_one_line_and_exit_2(mdo, study, tmp_path, capsys):
+def test_bad_file_case_or_missing_vehicle_is_one_line_and_exit_2(study, tmp_path, capsys):
     no_extras = tmp_path / "plain.h5"
-    problem, _ = build_problem(no_extras, record_on="problem")
+    problem = build_problem(no_extras, record_on="problem")
     problem.model.flight.recorded_extras = None  # no extras on this model
     problem.run_model()
     problem.record("only")
@@ -92,7 +161,65 @@ def test_bad_file_case_or_missing_vehicle_is_one_line_and_exit_2(mdo, study, tmp
                           (["show", study, "999"], "case index 999 out of range"),
                           (["show", study, "nope"], "no case 'nope'"),
                           (["show", str(no_extras), "--vehicle-toml"], "has no vehicle extras")):
-        assert mdo(argv) == 2
-        captured = capsys.readouterr()
-        assert captured.out == "" and len(captured.err.strip().splitlines()) == 1
-        assert message in captured.err
+        one_line_exit_2(argv, capsys, message)
+
+
+@pytest.fixture
+def places(tmp_path):
+    """A copy of the default study, an existing file, a folder and a regular file that
+    stands where a folder is needed."""
+    study = tmp_path / "study.toml"
+    study.write_text(STUDY.read_text())
+    existing = tmp_path / "existing.h5"
+    existing.write_text("keep me")
+    folder = tmp_path / "folder.h5"
+    folder.mkdir()
+    return {"study": study, "existing": existing, "folder": folder,
+            "under_a_file": existing / "out.h5"}
+
+
+@pytest.mark.parametrize("command", [["optimize"], ["sweep", "--vary",
+                                                    "mission.payload_mass=300"]])
+def test_out_never_replaces_a_file_by_accident(places, capsys, command):
+    study, existing = places["study"], places["existing"]
+    text = study.read_text()
+    argv = [command[0], str(study), *command[1:], "--out"]
+    one_line_exit_2(argv + [str(existing)], capsys, "exists", "--overwrite")
+    one_line_exit_2(argv + [str(study), "--overwrite"], capsys, "is an input")
+    assert existing.read_text() == "keep me" and study.read_text() == text
+
+
+@pytest.mark.parametrize("command", [["optimize"], ["sweep", "--vary",
+                                                    "mission.payload_mass=300"]])
+@pytest.mark.parametrize("place, message", [("folder", "is a folder"),
+                                            ("under_a_file", "is a file, not a folder")])
+def test_an_unwritable_out_is_one_line_and_exit_2(places, capsys, command, place, message):
+    one_line_exit_2([command[0], str(places["study"]), *command[1:], "--out",
+                     str(places[place]), "--overwrite"], capsys, str(places[place]), message)
+
+
+def test_sweep_overwrite_replaces_and_resume_is_not_refused(places, capsys):
+    existing = places["existing"]
+    argv = ["sweep", str(places["study"]), "--analysis", "--quiet", "--vary",
+            "mission.payload_mass=300", "--out", str(existing)]
+    one_line_exit_2(argv + ["--resume"], capsys, str(existing))  # not a sweep file
+    assert main(argv + ["--overwrite"]) == 0
+    assert [row["index"] for row in read_points(existing)] == [0]
+    assert main(argv + ["--resume"]) == 0  # continues it: nothing was left to run
+    assert [row["index"] for row in read_points(existing)] == [0]
+    capsys.readouterr()
+    one_line_exit_2(argv + ["--resume", "--overwrite"], capsys, "not allowed with")
+
+
+@pytest.mark.parametrize("option, value", [("--seed", "-1"), ("--lhs", "0"),
+                                           ("--workers", "0")])
+def test_sweep_options_out_of_range_are_named(places, capsys, option, value):
+    one_line_exit_2(["sweep", str(places["study"]), "--vary", "mission.payload_mass=300",
+                     "--out", str(places["folder"] / "s.h5"), option, value], capsys,
+                    f"mdo sweep: error: argument {option}: '{value}' must be an integer")
+
+
+@pytest.mark.parametrize("place", ["existing", "under_a_file"])
+def test_plot_into_an_unwritable_folder_is_one_line_and_exit_2(study, places, capsys, place):
+    one_line_exit_2(["plot", study, "--out", str(places[place])], capsys,
+                    "cannot make the figure folder", str(places[place]))

@@ -61,3 +61,13 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, edit, message):
 def test_missing_file_is_exit_2(capsys):
     assert main(["fly", "no/such/vehicle.toml"]) == 2
     assert "cannot read vehicle file" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("where", ["figures", "figures/ascent"])
+def test_plot_into_an_unwritable_folder_is_one_line_and_exit_2(tmp_path, capsys, where):
+    (tmp_path / "figures").write_text("a file where a folder is needed")
+    folder = tmp_path / where
+    assert main(["fly", str(EXAMPLES / "two_stage.toml"), "--plot", str(folder)]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and len(captured.err.strip().splitlines()) == 1
+    assert "cannot make the figure folder" in captured.err and str(folder) in captured.err

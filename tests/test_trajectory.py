@@ -223,7 +223,7 @@ def test_a_vehicle_that_cannot_reach_orbit_is_a_result(change, reason):
 
 def test_too_steep_pitch_over_descends():
     _, vehicle, mission, plan = load_vehicle(EXAMPLES / "two_stage.toml")
-    result = TrajectorySolver(mission, replace(plan, pitch_over=2.0)).solve(vehicle)
+    result = TrajectorySolver(mission, replace(plan, pitch_over=np.radians(2.0))).solve(vehicle)
     assert not result.reaches_orbit and "descends" in result.reason
 
 

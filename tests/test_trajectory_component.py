@@ -31,7 +31,7 @@ def test_outputs_are_the_solver_result():
     assert problem.get_val("max_dynamic_pressure")[0] == pytest.approx(
         result.max_dynamic_pressure, rel=1e-9)
     assert problem.get_val("max_axial_acceleration")[0] == pytest.approx(
-        result.max_axial_acceleration * 9.80665, rel=1e-9)
+        result.max_axial_acceleration, rel=1e-9)
 
 
 @pytest.mark.parametrize("example", ["two_stage.toml", "three_stage_coast.toml"])

@@ -97,14 +97,14 @@ def _burn(vehicle, stage, m0, t0, y0, duration, vertical, compiled, steps):
     return t0 + tau, m0 - flow * tau, ys
 
 
-def fly_ascent(vehicle, plan, pitch_over_deg, compiled=True):
-    """Fly the ascent for each pitch-over angle (deg, array of n); returns AscentHistory.
+def fly_ascent(vehicle, plan, pitch_over, compiled=True):
+    """Fly the ascent for each pitch-over angle (rad, array of n); returns AscentHistory.
 
     compiled selects the numba integrator (else numpy; the same numbers, see tests).
     The vehicle must lift off (checked by the caller). The ascent ends at the burnout of
     stage `plan.gravity_turn_stages`, before its inert mass is dropped.
     """
-    pitch = np.radians(np.atleast_1d(np.asarray(pitch_over_deg, dtype=float)))
+    pitch = np.atleast_1d(np.asarray(pitch_over, dtype=float))
     n = pitch.size
     first = vehicle.stages[0]
     m0 = vehicle.ignition_mass(0)

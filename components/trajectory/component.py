@@ -19,10 +19,9 @@ derivatives. An optimiser meets no NaN.
 from dataclasses import replace
 
 import numpy as np
-import openmdao.api as om
+from components import openmdao_classes as om
 
 from components.aerodynamics import MACH_GRID
-from components.propulsion import STANDARD_GRAVITY
 from components.trajectory.implicit_derivatives import (DIFFERENTIATED, OUTPUTS, Flight,
                                                          evaluate, sensitivities)
 from components.trajectory.solver import TrajectorySolver
@@ -72,8 +71,6 @@ class TrajectoryComp(om.ExplicitComponent):
         for name in OUTPUTS:
             self.add_output(name, _START.get(name, 0.0), units=_UNITS[name],
                             desc=_DESCRIPTIONS.get(name, ""))
-        self.add_output("pitch_over_used", np.radians(2.0), units="rad",
-                        desc="the pitch-over flown (the input)")
         self.add_output("feasible", 1.0, desc="1 when the orbit is reached, else 0")
         self._solver = TrajectorySolver(self.options["mission"], self._plan(),
                                         self.options["seed"])
@@ -82,16 +79,15 @@ class TrajectoryComp(om.ExplicitComponent):
         # without a coast its duration is 0 whatever the inputs
         self.declare_partials([name for name in DIFFERENTIATED if self.options["coast"]
                                or name != "coast_duration"], "*")
-        self.declare_partials("pitch_over_used", "pitch_over", val=1.0)
 
     @property
     def swarm_searches(self):
         """Solves that needed the particle swarm (the others were warm-started)."""
         return self._solver.swarm_searches
 
-    def _plan(self, vertical_time=FlightPlan.vertical_time, pitch_over_deg=None):
+    def _plan(self, vertical_time=FlightPlan.vertical_time, pitch_over=None):
         """The FlightPlan of the options, with the vertical time and pitch-over inputs."""
-        return FlightPlan(vertical_time, pitch_over_deg, self.options["coast"],
+        return FlightPlan(vertical_time, pitch_over, self.options["coast"],
                           self.options["gravity_turn_stages"])
 
     def _layout(self):
@@ -114,7 +110,7 @@ class TrajectoryComp(om.ExplicitComponent):
         vehicle = Vehicle(stages, float(values["payload_mass"][0]),
                           float(values["reference_area"][0]), values["cd"].copy(),
                           self.options["mach"], float(values["fairing_mass"][0]))
-        pitch = float(np.degrees(values["pitch_over"][0]))
+        pitch = float(values["pitch_over"][0])
         plan = self._plan(float(values["vertical_time"][0]), pitch)
         return vehicle, Flight(plan, pitch, self.options["mission"].target(), coast)
 
@@ -141,7 +137,6 @@ class TrajectoryComp(om.ExplicitComponent):
         result = self._solver.solve(vehicle)
         self.result, self._vehicle = result, vehicle
         self.solves += 1
-        outputs["pitch_over_used"] = inputs["pitch_over"]
         outputs["feasible"] = 1.0 if result.reaches_orbit else 0.0
         if result.converged:
             _, y = evaluate(vehicle, self._flight(flight), np.array(result.unknowns)[:, None])
@@ -157,7 +152,7 @@ class TrajectoryComp(om.ExplicitComponent):
         outputs["altitude_error"], outputs["speed_error"], outputs[
             "flight_path_angle_error"] = result.target
         outputs["max_dynamic_pressure"] = result.max_dynamic_pressure
-        outputs["max_axial_acceleration"] = result.max_axial_acceleration * STANDARD_GRAVITY
+        outputs["max_axial_acceleration"] = result.max_axial_acceleration
 
     def compute_partials(self, inputs, partials):
         layout = self._layout()
@@ -194,6 +189,6 @@ def trajectory_problem(vehicle, mission, plan, seed=0):
     problem.set_val("reference_area", vehicle.reference_area)
     problem.set_val("cd", vehicle.cd)
     problem.set_val("vertical_time", plan.vertical_time)
-    problem.set_val("pitch_over", plan.pitch_over, units="deg")
+    problem.set_val("pitch_over", plan.pitch_over)
     problem.run_model()
     return problem

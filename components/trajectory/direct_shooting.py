@@ -48,9 +48,9 @@ class DirectResult:
     wall_time: float
 
 
-def gravity_turn_end(vehicle, plan, pitch_over_deg):
+def gravity_turn_end(vehicle, plan, pitch_over):
     """(x, h, V, gamma) at the end of the gravity turn, flown by `ascent.fly_ascent`."""
-    ascent = fly_ascent(vehicle, plan, [pitch_over_deg])
+    ascent = fly_ascent(vehicle, plan, [pitch_over])
     _, x, h, v, gamma, _ = (float(value[0]) for value in ascent.end())
     return x, h, v, gamma
 
@@ -184,15 +184,15 @@ class DirectShooting:
             integrations=self.integrations, wall_time=time.perf_counter() - started)
 
 
-def solve_direct(vehicle, mission, plan, nodes=12, pitch_over_deg=None, guess=None):
+def solve_direct(vehicle, mission, plan, nodes=12, pitch_over=None, guess=None):
     """Direct solve of the free flight of `vehicle` for a mission and flight plan.
 
     The start is the gravity-turn end flown with the plan's pitch-over (or
-    `pitch_over_deg`), after staging: stage index `plan.gravity_turn_stages` ignites.
+    `pitch_over`, rad), after staging: stage index `plan.gravity_turn_stages` ignites.
     """
-    pitch = plan.pitch_over if pitch_over_deg is None else pitch_over_deg
+    pitch = plan.pitch_over if pitch_over is None else pitch_over
     if pitch is None:
-        raise ValueError("the flight plan leaves the pitch-over free: pass pitch_over_deg")
+        raise ValueError("the flight plan leaves the pitch-over free: pass pitch_over")
     start = gravity_turn_end(vehicle, plan, pitch)
     problem = DirectShooting(vehicle, start, plan.gravity_turn_stages, plan.coast,
                              mission.target(), nodes)

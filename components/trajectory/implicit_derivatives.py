@@ -34,11 +34,11 @@ STEP_FLOOR = 1e-3
 
 @dataclass(frozen=True)
 class Flight:
-    """What fixes a trajectory evaluation besides the vehicle: plan, pitch-over (deg),
+    """What fixes a trajectory evaluation besides the vehicle: plan, pitch-over (rad),
     the target and whether the free flight has a coast."""
 
     plan: object
-    pitch_over_deg: float
+    pitch_over: float
     target: tuple
     coast: bool
 
@@ -47,7 +47,7 @@ def evaluate(vehicle, flight, zs, compiled=True):
     """(R, y) for unknown vectors zs (size, m): the scaled shooting conditions (size, m)
     and the outputs named in OUTPUTS (len(OUTPUTS), m), SI units."""
     plan = flight.plan
-    ascent = fly_ascent(vehicle, plan, [flight.pitch_over_deg], compiled)
+    ascent = fly_ascent(vehicle, plan, [flight.pitch_over], compiled)
     start = tuple(float(value[0]) for value in ascent.end()[1:5])
     problem = FreeFlight(vehicle, start, plan.gravity_turn_stages, flight.coast,
                          flight.target, compiled)

@@ -23,16 +23,15 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from components.propulsion import STANDARD_GRAVITY
 from components.trajectory.air import air
 from components.trajectory.ascent import fly_ascent, lift_off_thrust_to_weight
 from components.trajectory.dynamics import GAMMA, LG, LV, H, V, X, optimal_steering
 from components.trajectory.free_flight import FreeFlight
 from components.trajectory.vehicle import blend, blendable
 
-PITCH_OVER_RANGE = (0.1, 15.0)  # deg, searched when the flight plan leaves it free
+PITCH_OVER_RANGE = np.radians((0.1, 15.0))  # searched when the flight plan leaves it free
 PITCH_OVER_GRID = 9
-PITCH_OVER_TOLERANCE = 1e-3  # deg
+PITCH_OVER_TOLERANCE = np.radians(1e-3)
 SWARM_ATTEMPTS = 4  # seeds tried, from the solver's own, before a cold solve gives up
 # continuation from the last solved vehicle: first step, smallest step (fractions of the
 # way), and the most steps tried
@@ -46,7 +45,7 @@ class TrajectoryResult:
     reaches_orbit: bool
     converged: bool
     reason: str
-    pitch_over_deg: float
+    pitch_over: float  # rad
     target: tuple  # (h, V, gamma) in the frame flown
     gravity_turn_end: dict = field(default_factory=dict)  # t, x, h, v, gamma, mass
     coast_duration: float = 0.0
@@ -56,7 +55,7 @@ class TrajectoryResult:
     final: dict = field(default_factory=dict)  # t, x, h, v, gamma, mass
     insertion_error: tuple = (0.0, 0.0, 0.0)  # h, V, gamma
     max_dynamic_pressure: float = 0.0
-    max_axial_acceleration: float = 0.0  # in units of g0
+    max_axial_acceleration: float = 0.0  # m/s^2
     costates_initial: tuple = ()
     unknowns: tuple = ()  # the solved unknowns z of the free flight (see FreeFlight)
     coast_problem: bool = False  # z is that of the problem with coast
@@ -114,7 +113,7 @@ class TrajectorySolver:
         return self._fly(vehicle, pitch, history=True)
 
     def _fly(self, vehicle, pitch, history=False, ascent=None):
-        """Solve the whole ascent for one pitch-over angle (deg)."""
+        """Solve the whole ascent for one pitch-over angle (rad)."""
         plan, target = self.plan, self.mission.target()
         ascent = ascent or fly_ascent(vehicle, plan, [pitch])
         reason = ascent.failure()[0]
@@ -127,15 +126,14 @@ class TrajectorySolver:
         if history:
             result.history = self._history(ascent, problem, z)
             result.max_dynamic_pressure = float(result.history["q"].max())
-            result.max_axial_acceleration = float(
-                result.history["axial_acceleration"].max() / STANDARD_GRAVITY)
+            result.max_axial_acceleration = float(result.history["axial_acceleration"].max())
         return result
 
     def _free_flight(self, vehicle, start, pitch=None):
         """(problem, z, converged) of the free flight from start = (x, h, V, gamma).
 
         Warm start first; else continuation from the last solved vehicle (when pitch,
-        the pitch-over flown in deg, is given); else the swarm and Newton on the problem
+        the pitch-over flown in rad, is given); else the swarm and Newton on the problem
         without coast, then, when the plan has a coast, continuation in the coast
         duration. A coast problem with no positive solution falls back to the solution
         without coast.
@@ -227,7 +225,7 @@ class TrajectorySolver:
             self._jacobians.pop(problem.size, None)
 
     def _best_pitch_over(self, vehicle):
-        """Pitch-over angle (deg) that minimises the last burn."""
+        """Pitch-over angle (rad) that minimises the last burn."""
         grid = np.linspace(*PITCH_OVER_RANGE, PITCH_OVER_GRID)
         batch = fly_ascent(vehicle, self.plan, grid)
         costs = np.full(grid.size, np.inf)
@@ -267,7 +265,7 @@ class TrajectorySolver:
                       f"{last.propellant_mass:.1f} kg are loaded")
         return TrajectoryResult(
             reaches_orbit=not reason, converged=converged, reason=reason,
-            pitch_over_deg=float(pitch), target=tuple(float(v) for v in target),
+            pitch_over=float(pitch), target=tuple(float(v) for v in target),
             gravity_turn_end=turn_end, coast_duration=coast, last_burn_duration=burn,
             last_stage_propellant_used=used, propellant_margin=margin,
             final=_point(turn_end["t"] + fixed + coast + burn, y[X], y[H], y[V], y[GAMMA],

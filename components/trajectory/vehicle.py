@@ -132,14 +132,14 @@ class FlightPlan:
     """How the ascent is flown: vertical rise, pitch-over, gravity turn, coast."""
 
     vertical_time: float = 10.0  # s
-    pitch_over: float | None = None  # deg; None lets the solver choose it
+    pitch_over: float | None = None  # rad; None lets the solver choose it
     coast: bool = False  # free coast before the last burn (study and vehicle files alike)
     gravity_turn_stages: int = 1  # stages flown at zero angle of attack
 
     def __post_init__(self):
         require_positive("vertical time", self.vertical_time, "s")
         if self.pitch_over is not None:
-            require_in_range("pitch over", self.pitch_over, 0.0, 45.0, "deg")
+            require_in_range("pitch over", np.degrees(self.pitch_over), 0.0, 45.0, "deg")
         require_at_least("gravity turn stages", self.gravity_turn_stages, 1)
 
 
@@ -171,7 +171,7 @@ def vehicle_tables(name, vehicle, mission, plan):
     trajectory = {"vertical_time": float(plan.vertical_time), "coast": bool(plan.coast),
                   "gravity_turn_stages": int(plan.gravity_turn_stages)}
     if plan.pitch_over is not None:
-        trajectory["pitch_over"] = float(plan.pitch_over)
+        trajectory["pitch_over"] = float(np.degrees(plan.pitch_over))  # deg in the file
     return {"name": name,
             "mission": {"payload_mass": float(vehicle.payload_mass),
                         "orbit_altitude": float(mission.orbit_altitude),

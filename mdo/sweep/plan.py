@@ -1,10 +1,11 @@
-"""The points of a sweep: parse `--vary KEY=VALUES`, build the grid or Latin hypercube,
-apply each point to the study file and derive its seed.
+"""The points of a sweep: parse the `vary` items KEY=VALUES, build the grid or Latin
+hypercube, apply each point to the study file and derive its seed.
 
 Every point is checked (its study parsed) when the plan is made, so a bad key or value is
 one ValueError before anything runs. A swept value replaces what the study file gives
 for the key: a design quantity given as `{ lower, upper, value }` is then fixed at the
-swept value, since the sweep asks for the optimum at that value.
+swept value, since the sweep asks for the optimum at that value. Errors name the
+parameter of make_plan (vary, lhs, seed) and the item at fault.
 """
 
 import copy
@@ -16,15 +17,15 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.stats import qmc
 
-from mdo.case_commands import to_toml
 from mdo.study import parse_study
+from mdo.toml_writer import to_toml
 
 _RANGE = re.compile(r"^\s*([^:]+):([^:]+):([^:]+)\s*$")
 
 
 @dataclass
 class Values:
-    """The values of one swept key; low/high are the range sampled by --lhs."""
+    """The values of one swept key; low/high are the range a Latin hypercube samples."""
 
     key: str
     values: list
@@ -46,41 +47,55 @@ def _scalar(text):
 def parse_values(key, text):
     """Values of `KEY=VALUES`: a list `a,b,c` or a range `first:last:count` (count points
     from first to last inclusive)."""
+    item = f"{key}={text}"
     match = _RANGE.match(text)
     if match:
         first, last, count = (_scalar(part) for part in match.groups())
         if not all(isinstance(v, (int, float)) for v in (first, last)):
-            raise ValueError(f"--vary {key}={text}: a range first:last:count needs numbers")
+            raise ValueError(f"vary {item!r}: a range first:last:count needs numbers")
         if not isinstance(count, int) or count < 2:
-            raise ValueError(f"--vary {key}={text}: the count of a range must be an "
-                             "integer of at least 2")
+            raise ValueError(f"vary {item!r}: the count of a range must be an integer "
+                             "of at least 2")
         values = [float(v) for v in np.linspace(first, last, count)]
         return Values(key, values, float(min(first, last)), float(max(first, last)))
     values = [_scalar(part) for part in text.split(",")]
     if not text.strip() or any(v == "" for v in values):
-        raise ValueError(f"--vary {key}={text}: empty value")
+        raise ValueError(f"vary {item!r}: empty value")
     numbers = [v for v in values if isinstance(v, (int, float))]
     if len(numbers) == len(values):
         return Values(key, values, float(min(numbers)), float(max(numbers)))
     return Values(key, values)
 
 
-def parse_vary(items):
-    """[Values] from `KEY=VALUES` strings, or from a {key: VALUES text or list} dict."""
-    if isinstance(items, dict):
-        items = [f"{key}={value if isinstance(value, str) else ','.join(map(str, value))}"
-                 for key, value in items.items()]
+def _items(vary):
+    """The `KEY=VALUES` strings of vary: a list of them, one alone, or a {key: values}
+    dict (values a VALUES text, a list or one value)."""
+    if isinstance(vary, str):
+        return [vary]
+    if isinstance(vary, dict):
+        return [f"{key}={','.join(map(str, value))}" if isinstance(value, (list, tuple))
+                else f"{key}={value}" for key, value in vary.items()]
+    if not isinstance(vary, (list, tuple)):
+        raise ValueError(f"vary = {vary!r} must be a list of 'KEY=VALUES' strings or a "
+                         "{key: values} dict")
+    return list(vary)
+
+
+def parse_vary(vary):
+    """[Values] of vary: `KEY=VALUES` strings (a list, or one), or a {key: values} dict."""
     result = []
-    for item in items:
+    for item in _items(vary):
+        if not isinstance(item, str):
+            raise ValueError(f"vary item {item!r} must be a 'KEY=VALUES' string")
         key, sep, text = item.partition("=")
         if not sep or not key.strip():
-            raise ValueError(f"--vary {item!r}: expected KEY=VALUES, e.g. "
+            raise ValueError(f"vary {item!r}: expected KEY=VALUES, e.g. "
                              "mission.payload_mass=100:1000:10")
         if any(v.key == key.strip() for v in result):
-            raise ValueError(f"--vary {key.strip()} given twice")
+            raise ValueError(f"vary key {key.strip()} given twice")
         result.append(parse_values(key.strip(), text))
     if not result:
-        raise ValueError("a sweep needs at least one --vary KEY=VALUES")
+        raise ValueError("vary is empty: a sweep needs at least one KEY=VALUES item")
     return result
 
 
@@ -95,15 +110,17 @@ def apply_point(data, point):
             where = ".".join(parts[:depth + 1])
             if isinstance(table, list):
                 if not part.isdigit() or not 1 <= int(part) <= len(table):
-                    raise ValueError(f"--vary {key}: {where} needs a number from 1 to "
+                    raise ValueError(f"vary key {key}: {where} needs a number from 1 to "
                                      f"{len(table)}")
                 table = table[int(part) - 1]
                 continue
             if not isinstance(table, dict):
-                raise ValueError(f"--vary {key}: {'.'.join(parts[:depth])} is not a table")
+                raise ValueError(f"vary key {key}: {'.'.join(parts[:depth])} is not a "
+                                 "table")
             table = table.setdefault(part, {})
         if isinstance(table, list) or not isinstance(table, dict):
-            raise ValueError(f"--vary {key}: not a key of a table (e.g. stage.1.diameter)")
+            raise ValueError(f"vary key {key}: not a key of a table (e.g. "
+                             "stage.1.diameter)")
         table[parts[-1]] = value
     return data
 
@@ -126,27 +143,34 @@ class Plan:
     grid: list | None = None  # per point of a grid: the position of its value on each key
 
 
+def _grid(values):
+    """(points, positions) of the full grid of the values."""
+    points = [dict(zip((v.key for v in values), combo))
+              for combo in itertools.product(*(v.values for v in values))]
+    return points, list(itertools.product(*(range(len(v.values)) for v in values)))
+
+
+def _hypercube(values, lhs, seed):
+    """lhs points of the values' ranges by Latin hypercube, seeded by seed."""
+    if isinstance(lhs, bool) or not isinstance(lhs, (int, np.integer)) or lhs < 1:
+        raise ValueError(f"lhs = {lhs!r} must be a positive integer")
+    flat = [v.key for v in values if v.low is None or v.low == v.high]
+    if flat:
+        raise ValueError(f"lhs = {lhs} samples ranges: vary key(s) {', '.join(flat)} "
+                         "need two different numbers or first:last:count")
+    sampler = qmc.LatinHypercube(d=len(values), seed=np.random.default_rng(seed))
+    scaled = qmc.scale(sampler.random(int(lhs)), [v.low for v in values],
+                       [v.high for v in values])
+    return [{v.key: float(x) for v, x in zip(values, row)} for row in scaled]
+
+
 def make_plan(text, vary, lhs=None, seed=0):
     """The checked Plan of the study file text swept over vary (see parse_vary); with lhs,
     lhs points of the keys' ranges by Latin hypercube (seeded by seed)."""
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ValueError(f"--seed {seed!r} must be a non-negative integer")
+        raise ValueError(f"seed = {seed!r} must be a non-negative integer")
     values = parse_vary(vary)
-    if lhs is None:
-        points = [dict(zip((v.key for v in values), combo))
-                  for combo in itertools.product(*(v.values for v in values))]
-        grid = list(itertools.product(*(range(len(v.values)) for v in values)))
-    else:
-        grid = None
-        if isinstance(lhs, bool) or not isinstance(lhs, (int, np.integer)) or lhs < 1:
-            raise ValueError(f"--lhs {lhs!r} must be a positive integer")
-        flat = [v.key for v in values if v.low is None or v.low == v.high]
-        if flat:
-            raise ValueError(f"--lhs needs a numeric range for {', '.join(flat)}")
-        sampler = qmc.LatinHypercube(d=len(values), seed=np.random.default_rng(seed))
-        unit = sampler.random(int(lhs))
-        scaled = qmc.scale(unit, [v.low for v in values], [v.high for v in values])
-        points = [{v.key: float(x) for v, x in zip(values, row)} for row in scaled]
+    points, grid = _grid(values) if lhs is None else (_hypercube(values, lhs, seed), None)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
@@ -162,5 +186,5 @@ def make_plan(text, vary, lhs=None, seed=0):
             parse_study(texts[-1])
         except ValueError as error:
             where = ", ".join(f"{k}={v}" for k, v in point.items())
-            raise ValueError(f"sweep point {index} ({where}): {error}") from None
+            raise ValueError(f"sweep point {index} (vary {where}): {error}") from None
     return Plan([v.key for v in values], points, seeds, texts, grid)

@@ -1,12 +1,12 @@
 """Figures of a sweep file: the optimum (lift-off mass and stage masses) against each
 swept parameter, a heat map of the lift-off mass over two parameters, and for one point
-its ascent, mass breakdown and own driver history."""
-
-from pathlib import Path
+its ascent, mass breakdown and own driver history. Imports matplotlib: import it only to
+draw."""
 
 import numpy as np
 from matplotlib.figure import Figure
 
+from mdo.plots import figure_folder, plot_case, save_figure
 from mdo.recording.reader import case_reader
 from mdo.sweep.sweep_file import read_points
 
@@ -47,9 +47,7 @@ def _against(points, masses, key, out):
     axes.set_yscale("log")
     axes.grid(True, alpha=0.3)
     axes.legend(fontsize="small")
-    path = out / f"masses_vs_{key.replace('.', '_')}.png"
-    figure.savefig(path, dpi=110)
-    return path
+    return save_figure(figure, out / f"masses_vs_{key.replace('.', '_')}.png")
 
 
 def _heat_map(points, masses, keys, out):
@@ -70,9 +68,7 @@ def _heat_map(points, masses, keys, out):
     axes.set_xlabel(keys[0])
     axes.set_ylabel(keys[1])
     figure.colorbar(image, ax=axes, label="lift-off mass (kg)")
-    path = out / "lift_off_mass_map.png"
-    figure.savefig(path, dpi=110)
-    return path
+    return save_figure(figure, out / "lift_off_mass_map.png")
 
 
 def _point_history(row, out):
@@ -85,29 +81,31 @@ def _point_history(row, out):
     violation_axes.set_ylabel("max constraint violation (relative)")
     violation_axes.set_xlabel("driver iteration")
     objective_axes.set_title(f"point {row['index']}: {row['status']}")
-    path = out / f"point_{row['index']}_history.png"
-    figure.savefig(path, dpi=110)
-    return path
+    return save_figure(figure, out / f"point_{row['index']}_history.png")
+
+
+def _plot_point(path, points, case, out):
+    """The ascent, masses and driver history of the point case names (N or "point N")."""
+    number = str(case).removeprefix("point").strip()
+    if not number.isdigit():
+        raise ValueError(f"case {case!r} of sweep file {path}: expected a point index or "
+                         "'point N'")
+    index = int(number)
+    row = next((row for row in points if row["index"] == index), None)
+    if row is None or not row["has_case"]:
+        raise ValueError(f"point {index} of {path} has no case"
+                         + (f" ({row['status']}: {row['reason']})" if row else ""))
+    return plot_case(path, f"point {index}", out, history=False) + [_point_history(row, out)]
 
 
 def plot_sweep(path, case=None, out="."):
     """PNG figures of a sweep file in out; returns their paths. Without case: the masses
     against each swept parameter (and a heat map for two numeric ones); with case (a
     point index or "point N"): that point's ascent, masses and driver history."""
-    from mdo.case_commands import plot_case
-
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = figure_folder(out)
     points = read_points(path)
     if case is not None:
-        index = int(str(case).removeprefix("point").strip())
-        row = next((row for row in points if row["index"] == index), None)
-        if row is None or not row["has_case"]:
-            raise ValueError(f"point {index} of {path} has no case"
-                             + (f" ({row['status']}: {row['reason']})" if row else ""))
-        paths = [p for p in plot_case(path, f"point {index}", out) if p.name != "history.png"]
-        (out / "history.png").unlink()
-        return paths + [_point_history(row, out)]
+        return _plot_point(path, points, case, out)
     masses = _masses(path, points)
     if not masses:
         raise ValueError(f"no point of {path} has a case to plot")

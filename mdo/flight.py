@@ -1,7 +1,9 @@
-"""`mdo fly`: the optimal ascent of a fixed vehicle, as a readable summary or JSON."""
+"""The optimal ascent of a fixed vehicle (what `mdo fly` runs), and what it found as
+JSON-ready data or as readable text."""
 
 import numpy as np
 
+from components.constants import STANDARD_GRAVITY
 from components.trajectory.solver import TrajectorySolver
 
 
@@ -12,13 +14,14 @@ def _point(point):
             "gamma_deg": float(np.degrees(point["gamma"])), "mass_kg": point["mass"]}
 
 
-def result_to_json(result):
-    """The JSON object of `mdo fly --json` (SI units, angles in degrees)."""
+def flight_data(result):
+    """The JSON-ready dict of a solved ascent, as `mdo fly --json` prints it (SI units,
+    angles in degrees)."""
     h, v, gamma = result.target
     error = result.insertion_error
     data = {
         "reaches_orbit": result.reaches_orbit, "converged": result.converged,
-        "pitch_over_deg": result.pitch_over_deg,
+        "pitch_over_deg": float(np.degrees(result.pitch_over)),
         "gravity_turn_end": _point(result.gravity_turn_end),
         "coast_duration_s": result.coast_duration,
         "last_burn_duration_s": result.last_burn_duration,
@@ -29,7 +32,7 @@ def result_to_json(result):
         "insertion_error": {"h_m": error[0], "v_mps": error[1],
                             "gamma_deg": float(np.degrees(error[2]))},
         "max_dynamic_pressure_pa": result.max_dynamic_pressure,
-        "max_axial_acceleration_g": result.max_axial_acceleration,
+        "max_axial_acceleration_g": result.max_axial_acceleration / STANDARD_GRAVITY,
         "costates_initial": list(result.costates_initial),
         "integrations": result.integrations,
         "wall_time_s": result.wall_time,
@@ -50,16 +53,16 @@ def fly(vehicle, mission, plan, seed=0):
     return TrajectorySolver(mission, plan, seed).solve(vehicle)
 
 
-def summary(name, result):
+def flight_summary(name, result):
     """Readable text of a solved ascent."""
-    data = result_to_json(result)
+    data = flight_data(result)
     lines = [f"{name}: {'reaches orbit' if result.reaches_orbit else 'does NOT reach orbit'}"]
     if not result.reaches_orbit:
         lines.append(f"  reason: {result.reason}")
     target = data["target"]
     lines.append(f"  target            h {target['h_m'] / 1e3:.1f} km, V {target['v_mps']:.2f} m/s,"
                  f" gamma {target['gamma_deg']:.4f} deg")
-    lines.append(f"  pitch-over        {result.pitch_over_deg:.4f} deg")
+    lines.append(f"  pitch-over        {np.degrees(result.pitch_over):.4f} deg")
     end = data["gravity_turn_end"]
     if end:
         lines.append(f"  gravity turn end  t {end['t_s']:.1f} s, h {end['h_m'] / 1e3:.2f} km, "
@@ -78,7 +81,7 @@ def summary(name, result):
         ]
     if result.history:
         lines += [f"  max q             {result.max_dynamic_pressure / 1e3:.2f} kPa",
-                  f"  max acceleration  {result.max_axial_acceleration:.2f} g"]
+                  f"  max acceleration  {result.max_axial_acceleration / STANDARD_GRAVITY:.2f} g"]
     lines.append(f"  solved in         {result.wall_time:.3f} s ({result.integrations} "
                  "free-flight integrations)")
     return "\n".join(lines)

@@ -1,24 +1,12 @@
-"""The `mdo` command. Bad input ends with one line on stderr and exit status 2."""
+"""`mdo engine`, `mdo atmosphere` and `mdo fly`: quick answers from the models."""
 
-import argparse
 import json
-import os
-import sys
 
 import numpy as np
 
-from components.atmosphere import atmosphere
-from components.propellants import PROPELLANTS
-from components.propulsion import CYCLE_ISP_FACTOR, engine_performance
-from mdo.case_commands import register as register_case_commands
-from mdo.sweep_commands import register as register_sweep_commands
-
-
-class _Parser(argparse.ArgumentParser):
-    """argparse that reports usage errors in one line with status 2."""
-
-    def error(self, message):
-        self.exit(2, f"mdo: error: {message}\n")
+from mdo.api import (CYCLE_ISP_FACTOR, PROPELLANTS, atmosphere, engine_performance,
+                     flight_data, flight_summary, fly, load_vehicle)
+from mdo.cli.arguments import integer_at_least
 
 
 def _engine(args):
@@ -61,42 +49,22 @@ def _atmosphere(args):
 
 
 def _fly(args):
-    from mdo.fly import fly, result_to_json, summary
-    from mdo.plots import plot_ascent
-    from mdo.vehicle_file import load_vehicle
+    from mdo.api import plot_ascent  # matplotlib, only to draw
 
     name, vehicle, mission, plan = load_vehicle(args.vehicle)
     result = fly(vehicle, mission, plan, seed=args.seed)
     paths = plot_ascent(result.history, args.plot, title=name) if (
         args.plot and result.history) else []
     if args.json:
-        print(json.dumps(result_to_json(result)))
+        print(json.dumps(flight_data(result)))
         return
-    print(summary(name, result))
+    print(flight_summary(name, result))
     for path in paths:
         print(f"  figure: {path}")
 
 
-def _optimize(args):
-    from mdo.report import design_report
-    from mdo.study import load_study, run_study
-
-    study = load_study(args.study)
-    result = run_study(study, args.out, progress=None if args.quiet else sys.stderr)
-    print(f"{study.name}: lift-off mass minimised in {result.wall_time:.1f} s, "
-          f"{result.trajectory_solves} trajectory solves "
-          f"({result.swarm_searches} needed the particle swarm)")
-    print(design_report(result.problem, len(study.stages), result.success, result.message,
-                        result.optimality, result.runs))
-    if result.recording:
-        print(f"\ncases recorded in {result.recording}")
-
-
-def build_parser():
-    """The argument parser of `mdo` and its subcommands."""
-    parser = _Parser(prog="mdo", description="Launch-vehicle multidisciplinary design tools.")
-    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-
+def register(commands):
+    """Add `engine`, `atmosphere` and `fly` to the subparsers of the `mdo` parser."""
     engine = commands.add_parser("engine", help="performance of a liquid rocket engine")
     engine.add_argument("propellant", help=f"one of {', '.join(PROPELLANTS)}")
     engine.add_argument("--chamber-pressure", type=float, required=True, help="MPa")
@@ -112,39 +80,10 @@ def build_parser():
     atm.add_argument("--json", action="store_true", help="one JSON array on stdout")
     atm.set_defaults(run=_atmosphere)
 
-    fly = commands.add_parser("fly", help="optimal ascent of a fixed vehicle (TOML file)")
-    fly.add_argument("vehicle", help="vehicle file, see examples/*.toml")
-    fly.add_argument("--json", action="store_true", help="one JSON object on stdout")
-    fly.add_argument("--seed", type=int, default=0, help="particle swarm seed (default 0)")
-    fly.add_argument("--plot", metavar="DIR", help="write PNG figures of the ascent into DIR")
-    fly.set_defaults(run=_fly)
-
-    optimize = commands.add_parser("optimize", help="minimise the lift-off mass of a study")
-    optimize.add_argument("study", help="study file, see studies/small_launcher.toml")
-    optimize.add_argument("--out", metavar="FILE.h5",
-                          help="record the cases here (default: the study's recording.file)")
-    optimize.add_argument("--quiet", action="store_true",
-                          help="no line per driver iteration on stderr")
-    optimize.set_defaults(run=_optimize)
-
-    register_case_commands(commands)
-    register_sweep_commands(commands)
-    return parser
-
-
-def main(argv=None):
-    """Entry point of the `mdo` console script."""
-    args = build_parser().parse_args(argv)
-    try:
-        args.run(args)
-    except ValueError as error:
-        print(f"mdo {args.command}: error: {error}", file=sys.stderr)
-        return 2
-    except BrokenPipeError:  # the reader of our output left (mdo cases ... | head)
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return 0
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())
+    flight = commands.add_parser("fly", help="optimal ascent of a fixed vehicle (TOML file)")
+    flight.add_argument("vehicle", help="vehicle file, see examples/*.toml")
+    flight.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    flight.add_argument("--seed", type=integer_at_least(0), default=0,
+                        help="particle swarm seed (default 0)")
+    flight.add_argument("--plot", metavar="DIR", help="write PNG figures of the ascent into DIR")
+    flight.set_defaults(run=_fly)

@@ -1,0 +1,59 @@
+"""The public API of lv-mdo: every name a user (and the `mdo` command) needs, from one
+module, so that no one has to know which module of components/ or mdo/ defines it.
+
+    from mdo.api import load_study, run_study      # or: import mdo; mdo.load_study(...)
+
+The plot functions are here too but imported on first use (plot_ascent, plot_case,
+plot_sweep): they need matplotlib, which nothing else here imports, so that a sweep
+worker or a Python caller who never draws does not pay for it.
+"""
+
+import importlib
+
+from components.atmosphere import atmosphere
+from components.propellants import PROPELLANTS
+from components.propulsion import CYCLE_ISP_FACTOR, engine_performance
+from components.trajectory.component import TrajectoryComp, trajectory_problem
+from components.trajectory.solver import TrajectoryResult, TrajectorySolver
+from components.trajectory.vehicle import FlightPlan, Mission, Stage, Vehicle, vehicle_tables
+from mdo.cases import case_listing, case_summary, mass_breakdown, select_case
+from mdo.flight import flight_data, flight_summary, fly
+from mdo.launch_vehicle import LaunchVehicle, StageSpec
+from mdo.optimality import OptimalityReport, check_optimality
+from mdo.recording import HDF5Case, HDF5CaseReader, HDF5Recorder, case_reader
+from mdo.report import design_report
+from mdo.study import Study, StudyResult, build_problem, load_study, parse_study, run_study
+from mdo.sweep import SweepResult, is_sweep, read_points, read_runs, run_sweep, summary_table
+from mdo.sweep.description import read_description
+from mdo.vehicle_file import load_vehicle, parse_vehicle, vehicle_toml
+
+_PLOTS = {"plot_ascent": "mdo.plots", "plot_case": "mdo.plots",
+          "plot_sweep": "mdo.sweep.plots"}
+
+__all__ = [
+    # quick models
+    "atmosphere", "engine_performance", "PROPELLANTS", "CYCLE_ISP_FACTOR",
+    # the trajectory of a fixed vehicle
+    "Vehicle", "Stage", "Mission", "FlightPlan", "TrajectorySolver", "TrajectoryResult",
+    "TrajectoryComp", "trajectory_problem", "fly", "flight_data", "flight_summary",
+    # vehicle files
+    "load_vehicle", "parse_vehicle", "vehicle_tables", "vehicle_toml",
+    # studies: the coupled model, its optimisation and the verdict
+    "LaunchVehicle", "StageSpec", "Study", "StudyResult", "load_study", "parse_study",
+    "build_problem", "run_study", "check_optimality", "OptimalityReport", "design_report",
+    # recorded cases
+    "HDF5Recorder", "HDF5CaseReader", "HDF5Case", "case_reader", "select_case",
+    "case_listing", "case_summary", "mass_breakdown",
+    # sweeps
+    "run_sweep", "SweepResult", "read_description", "summary_table", "is_sweep",
+    "read_points", "read_runs",
+    # figures (matplotlib, imported on first use)
+    *_PLOTS,
+]
+
+
+def __getattr__(name):
+    """The plot functions, imported from their module on first use."""
+    if name in _PLOTS:
+        return getattr(importlib.import_module(_PLOTS[name]), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -1,0 +1,106 @@
+"""What a case file holds, as plain data: the case a text names, the listing of every
+case, one case's summary (driver quantities with units, bounds, activity and violation)
+and its mass breakdown per stage.
+
+Values are JSON-ready (lists and Python numbers, infinite bounds as None), so `mdo cases
+--json` and `mdo show --json` print them as they are and a Python caller can use them.
+"""
+
+import re
+
+import numpy as np
+
+from mdo.recording.reader import (FEASIBILITY_RTOL, INFINITE_BOUND, constraint_active,
+                                  constraint_violation)
+
+# totals of a stage, not parts of its breakdown
+_MASS_TOTALS = {"inert_mass", "stage_mass", "propellant_mass"}
+_STAGE = re.compile(r"stage\d+")
+
+
+def plain(value):
+    """A JSON-ready value: arrays as lists, numpy scalars as Python numbers, infinite
+    bounds as None."""
+    if value is None:
+        return None
+    array = np.asarray(value)
+    if array.dtype.kind in "fi" and np.all(np.abs(array) >= INFINITE_BOUND):
+        return None
+    return array.tolist() if array.ndim else array.item()
+
+
+def select_case(reader, text=None):
+    """The case named by text: an index (negative from the end), a name, or the last."""
+    if text is None:
+        return reader.get_case(-1)
+    return reader.get_case(int(text) if re.fullmatch(r"-?\d+", str(text)) else text)
+
+
+def case_listing(reader):
+    """[{index, name, counter, objectives, feasible, max_violation}] of every case."""
+    return [{"index": index, "name": case.name, "counter": case.counter,
+             "objectives": {name: plain(value) for name, value in case.get_objectives().items()},
+             "feasible": case.feasible(), "max_violation": case.max_violation()}
+            for index, case in enumerate(reader.get_cases())]
+
+
+def _quantity(value, units):
+    return {"value": plain(value), "units": units or None}
+
+
+def _design_vars(reader, case):
+    result = {}
+    for name, value in case.get_design_vars().items():
+        meta = reader.design_vars[name]
+        result[name] = {**_quantity(value, reader.driver_units(meta)),
+                        "lower": plain(meta.get("lower")), "upper": plain(meta.get("upper"))}
+    return result
+
+
+def _constraints(reader, case):
+    result = {}
+    for name, value in case.get_constraints().items():
+        meta = reader.constraints[name]
+        violation, relative = constraint_violation(value, meta)
+        result[name] = {**_quantity(value, reader.driver_units(meta)),
+                        **{key: plain(meta.get(key)) for key in ("lower", "upper", "equals")},
+                        "active": constraint_active(value, meta),
+                        "violation": violation, "satisfied": relative <= FEASIBILITY_RTOL}
+    return result
+
+
+def _other_outputs(reader, case):
+    """The outputs that are not a design variable, constraint or objective."""
+    driver = (reader.design_vars, reader.constraints, reader.objectives)
+    names = {name for group in driver for name in group}
+    sources = {meta["source"] for group in driver for meta in group.values()}
+    return {name: _quantity(value, case.get_units(name)) for name, value in case.outputs.items()
+            if name not in names and reader.absolute(name) not in sources}
+
+
+def case_summary(reader, case):
+    """Everything `mdo show --json` prints about a case: driver quantities with units and
+    bounds, constraint activity and violation, and the other outputs."""
+    return {"file": reader.path, "name": case.name, "counter": case.counter,
+            "source": case.source, "feasible": case.feasible(),
+            "design_vars": _design_vars(reader, case),
+            "objectives": {name: _quantity(value, reader.driver_units(reader.objectives[name]))
+                           for name, value in case.get_objectives().items()},
+            "constraints": _constraints(reader, case), "outputs": _other_outputs(reader, case),
+            "driver_status": reader.driver_status}
+
+
+def mass_breakdown(case):
+    """{stage: {part: mass in kg}} from the mass-budget outputs <...>.stageN.mass.<part>_mass,
+    the stage totals left out."""
+    stages = {}
+    for name in case.abs_outputs:
+        parts = name.split(".")
+        stage = next((part for part in parts if _STAGE.fullmatch(part)), None)
+        if (stage is None or len(parts) < 2 or parts[-2] != "mass"
+                or not parts[-1].endswith("_mass") or parts[-1] in _MASS_TOTALS):
+            continue
+        units = case.get_units(name)
+        value = case.get_val(name, units="kg" if units else None)
+        stages.setdefault(stage, {})[parts[-1]] = float(np.sum(value))
+    return dict(sorted(stages.items(), key=lambda item: int(item[0][5:])))

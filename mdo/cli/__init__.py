@@ -1,0 +1,45 @@
+"""The `mdo` command: a thin layer over mdo.api, one module per group of subcommands
+(models: engine, atmosphere, fly; studies: optimize; cases: cases, show, plot; sweeps:
+sweep). Bad input ends with one line on stderr naming what is wrong and exit status 2,
+never a traceback: the library raises ValueError for it, and argparse usage errors
+(option values included) are reported the same way."""
+
+import argparse
+import os
+import sys
+
+from mdo.cli import cases, models, studies, sweeps
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports usage errors in one line with status 2."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def build_parser():
+    """The argument parser of `mdo` and its subcommands."""
+    parser = _Parser(prog="mdo", description="Launch-vehicle multidisciplinary design tools.")
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    for group in (models, studies, cases, sweeps):
+        group.register(commands)
+    return parser
+
+
+def main(argv=None):
+    """Entry point of the `mdo` console script; returns the exit status (2 for a usage
+    error, which argparse has reported)."""
+    try:
+        args = build_parser().parse_args(argv)
+    except SystemExit as stop:  # a usage error, or --help
+        return stop.code
+    try:
+        args.run(args)
+    except ValueError as error:
+        print(f"mdo {args.command}: error: {error}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:  # the reader of our output left (mdo cases ... | head)
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
+    return 0

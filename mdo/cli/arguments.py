@@ -1,0 +1,42 @@
+"""Checks of command-line values shared by the commands, so that a bad value is reported
+by the option that gave it: integer options with a lower bound, and output files, which
+are never written over by accident (nor ever over the command's own input files)."""
+
+import argparse
+import os
+from pathlib import Path
+
+
+def integer_at_least(low):
+    """An argparse type: an integer of at least low."""
+    def parse(text):
+        try:
+            value = int(text)
+        except ValueError:
+            value = None
+        if value is None or value < low:
+            raise argparse.ArgumentTypeError(f"{text!r} must be an integer of at least {low}")
+        return value
+    return parse
+
+
+def check_output(path, inputs=(), exists_ok=False, hint="give --overwrite to replace it"):
+    """Refuse to write the output file at path when it is one of the input files, a
+    folder, an existing file (unless exists_ok; hint says how to allow it), or in a place
+    where no file can be made."""
+    path = Path(path)
+    if path.exists() and any(os.path.samefile(path, other) for other in inputs
+                             if os.path.exists(other)):
+        raise ValueError(f"output file {path} is an input of the command; name another file")
+    if path.is_dir():
+        raise ValueError(f"output file {path} is a folder; name a file")
+    if path.exists() and not exists_ok:
+        raise ValueError(f"output file {path} exists; {hint}")
+    folder = path.absolute().parent
+    while not folder.exists():
+        folder = folder.parent
+    if not folder.is_dir():
+        raise ValueError(f"cannot write output file {path}: {folder} is a file, not a folder")
+    if not os.access(folder, os.W_OK):
+        raise ValueError(f"cannot write output file {path}: no permission to write in "
+                         f"{folder}")
