@@ -68,7 +68,7 @@ def main():
                                                  "starts": 8, "seed": 0}))
     print(_line("multistart, 8 starts", multistart)
           + f" ({time.perf_counter() - started:.1f} s in all)")
-    print(f"  starts: " + ", ".join(f"{start['objective']:.1f}"
+    print("  starts: " + ", ".join(f"{start['objective']:.1f}"
                                    + ("" if start["passed"] else " (not checked)")
                                    for start in multistart.starts))
     print(f"  vs the gradient optimum: {(_mass(multistart) - best) / best:+.2e} "

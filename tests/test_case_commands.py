@@ -6,79 +6,22 @@ import json
 import tomllib
 from pathlib import Path
 
-import numpy as np
-import openmdao.api as om
 import pytest
 
-from mdo.api import HDF5Recorder, parse_vehicle, read_points
+from mdo.api import parse_vehicle, read_points
 from mdo.cli import main
 from mdo.toml_writer import to_toml
+from tests.conftest import build_small_problem, record_small_study
 
 ROOT = Path(__file__).resolve().parent.parent
 VEHICLE = tomllib.loads((ROOT / "examples" / "two_stage.toml").read_text())
 STUDY = ROOT / "studies" / "small_launcher.toml"
 
 
-class FlightComp(om.ExplicitComponent):
-    """A stand-in for the trajectory component: a margin, and an ascent and a vehicle as
-    recorded extras."""
-
-    def setup(self):
-        self.add_input("x", units="m")
-        self.add_output("margin", units="kg")
-        self.declare_partials("margin", "x", val=10.0)
-
-    def compute(self, inputs, outputs):
-        outputs["margin"] = 10.0 * inputs["x"]
-
-    def recorded_extras(self):
-        t = np.linspace(0.0, 100.0, 20)
-        history = {key: t + number for number, key in enumerate(
-            ("x", "h", "v", "gamma", "mass", "alpha", "q", "axial_acceleration"))}
-        history["t"] = t
-        history["arc"] = np.array(["vertical"] * 5 + ["gravity turn"] * 15)
-        return {"trajectory": history, "vehicle": VEHICLE}
-
-
-def build_problem(path, record_on="driver"):
-    """min y = (x-3)^2 + 2|z|^2 (kg) with x + z0 <= 2 m (200 cm) and z1 = 0.25 m, two stage
-    mass groups and the flight stand-in, recorded on the driver or the problem."""
-    problem = om.Problem(reports=False)
-    model = problem.model
-    model.add_subsystem("objective", om.ExecComp(
-        "y = (x - 3.0)**2 + 2.0*(z[0]**2 + z[1]**2)", x={"units": "m"},
-        z={"units": "m", "shape": (2,)}, y={"units": "kg"}), promotes=["*"])
-    model.add_subsystem("constraints", om.ExecComp(
-        ["g = x + z[0]", "h = z[1]"], x={"units": "m"}, z={"units": "m", "shape": (2,)},
-        g={"units": "m"}, h={"units": "m"}), promotes=["*"])
-    for number in (1, 2):
-        model.add_subsystem(f"stage{number}", om.Group()).add_subsystem("mass", om.ExecComp(
-            ["oxidizer_tank_mass = 100.0 + 10.0*x**2", f"engine_mass = {50.0 * number} + 5.0*x"],
-            x={"units": "m"}, oxidizer_tank_mass={"units": "kg"}, engine_mass={"units": "kg"}))
-        model.connect("x", f"stage{number}.mass.x")
-    model.add_subsystem("flight", FlightComp(), promotes=["*"])
-    model.add_design_var("x", lower=-5.0, upper=10.0, ref=2.0)
-    model.add_design_var("z", lower=-100.0, upper=100.0, units="cm")
-    model.add_objective("y")
-    model.add_constraint("g", upper=200.0, units="cm")
-    model.add_constraint("h", equals=0.25)
-    model.add_constraint("margin", lower=0.0)  # a response, so the driver runs FlightComp
-    problem.driver = om.ScipyOptimizeDriver(optimizer="SLSQP", tol=1e-10)
-    requester = problem.driver if record_on == "driver" else problem
-    requester.add_recorder(HDF5Recorder(path))
-    requester.recording_options["includes"] = ["*"]
-    problem.setup()
-    problem.set_val("x", 4.0)
-    problem.set_val("z", [0.1, 0.0])
-    return problem
-
-
 @pytest.fixture(scope="module")
 def study(tmp_path_factory):
     path = tmp_path_factory.mktemp("commands") / "study.h5"
-    problem = build_problem(path)
-    problem.run_driver()
-    problem.cleanup()
+    record_small_study(path)
     return str(path)
 
 
@@ -152,7 +95,7 @@ def test_plot_writes_ascent_mass_and_history_figures(study, tmp_path, capsys):
 
 def test_bad_file_case_or_missing_vehicle_is_one_line_and_exit_2(study, tmp_path, capsys):
     no_extras = tmp_path / "plain.h5"
-    problem = build_problem(no_extras, record_on="problem")
+    problem, _ = build_small_problem(no_extras, record_on="problem")
     problem.model.flight.recorded_extras = None  # no extras on this model
     problem.run_model()
     problem.record("only")

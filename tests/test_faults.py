@@ -39,21 +39,16 @@ from mdo.recording import HDF5Recorder, case_reader
 from mdo.recording.lock import WriteLock
 from mdo.study import load_study, parse_study, run_study
 from mdo.sweep import is_sweep, read_points, read_runs, run_sweep, runner
-from tests.test_recording import run_study as record_small_study
+from tests.conftest import record_small_study
 
 ROOT = Path(__file__).resolve().parents[1]
 PAYLOAD = {"mission.payload_mass": [300]}
 
 
 @pytest.fixture(scope="module")
-def study(tmp_path_factory):
-    """The reduced default study as a file."""
-    text = (ROOT / "studies/small_launcher.toml").read_text()
-    text = text.replace("maxiter = 150", "maxiter = 2").replace(
-        "max_axial_acceleration = { upper = 8.0 }", "max_axial_acceleration = { upper = 12.0 }")
-    path = tmp_path_factory.mktemp("study") / "reduced.toml"
-    path.write_text(text)
-    return path
+def study(reduced_study):
+    """The reduced default study as a file (tests/conftest.py)."""
+    return reduced_study
 
 
 @pytest.fixture(scope="module")

@@ -9,8 +9,9 @@ from pathlib import Path
 import pytest
 
 from mdo.cli import main
-from mdo.optimality import check_optimality
+from mdo.optimality import FEASIBILITY_TOLERANCE, check_optimality
 from mdo.recording import HDF5CaseReader
+from mdo.recording.reader import constraint_violation
 from mdo.report import design_report
 from mdo.study import build_problem, load_study, parse_study, run_study
 from mdo.vehicle_file import parse_vehicle
@@ -90,16 +91,12 @@ def _design_variables(study):
 
 
 def _constraint_values(problem):
-    """{name: (value, within bounds)} of the driver's constraints (relative 1e-6)."""
+    """{name: (value, within bounds)} of the driver's constraints, judged as the study
+    judges them (relative violation within FEASIBILITY_TOLERANCE)."""
     values = {}
     for name, meta in problem.driver._cons.items():
         value = problem.get_val(meta["source"])[0]
-        ok = True
-        if meta["lower"] is not None and meta["lower"] > -1e29:
-            ok &= value >= meta["lower"] - 1e-6 * max(abs(meta["lower"]), 1.0)
-        if meta["upper"] is not None and meta["upper"] < 1e29:
-            ok &= value <= meta["upper"] + 1e-6 * max(abs(meta["upper"]), 1.0)
-        values[name] = (value, bool(ok))
+        values[name] = (value, constraint_violation(value, meta)[1] <= FEASIBILITY_TOLERANCE)
     return values
 
 

@@ -31,13 +31,9 @@ VARY = {"mission.payload_mass": "200:500:2"}
 
 
 @pytest.fixture(scope="module")
-def study(tmp_path_factory):
-    text = (ROOT / "studies/small_launcher.toml").read_text()
-    text = text.replace("maxiter = 150", "maxiter = 2").replace(
-        "max_axial_acceleration = { upper = 8.0 }", "max_axial_acceleration = { upper = 12.0 }")
-    path = tmp_path_factory.mktemp("study") / "reduced.toml"
-    path.write_text(text)
-    return path
+def study(reduced_study):
+    """The reduced default study as a file (tests/conftest.py)."""
+    return reduced_study
 
 
 @pytest.fixture(scope="module")
