@@ -6,6 +6,7 @@ import numpy as np
 
 from components.propulsion import STANDARD_GRAVITY
 from mdo.optimality import ACTIVITY_TOLERANCE, FEASIBILITY_TOLERANCE
+from mdo.recording.reader import constraint_active, constraint_violation
 
 # (label, variable of stage i, units shown, format)
 _STAGE_ROWS = (
@@ -55,22 +56,17 @@ def constraint_activity(problem, tolerance=ACTIVITY_TOLERANCE,
         lower, upper = meta["lower"], meta["upper"]
         lower = None if lower is None or lower <= -1e29 else float(np.ravel(lower)[0])
         upper = None if upper is None or upper >= 1e29 else float(np.ravel(upper)[0])
-        status = ""
-        for bound, sign in ((lower, -1.0), (upper, 1.0)):
-            if bound is None:
-                continue
-            excess = sign * (value - bound) / max(abs(bound), 1.0)
-            if excess > feasibility:
-                status = "VIOLATED"
-            elif excess > -tolerance and status != "VIOLATED":
-                status = "active"
+        status = ("VIOLATED" if constraint_violation(value, meta)[1] > feasibility
+                  else "active" if constraint_active(value, meta, tolerance) else "")
         rows.append((meta["name"] if "name" in meta else name, value, lower, upper, status))
     return rows
 
 
-def design_report(problem, num_stages, success, message, optimality=None, runs=None):
-    """The text report of the problem's current design; optimality: the OptimalityReport
-    measured there, runs: the driver runs it took (restarts included)."""
+def design_report(result):
+    """The text report of a StudyResult: the design its problem holds, the constraints,
+    and the verdict (measured optimality and feasibility, driver runs, message)."""
+    problem, optimality = result.problem, result.optimality
+    num_stages = len(problem.model.vehicle.options["stages"])
     lines = ["", "Stages"]
     header = f"  {'':28}" + "".join(f"{f'stage {i + 1}':>14}" for i in range(num_stages))
     lines.append(header)
@@ -100,7 +96,5 @@ def design_report(problem, num_stages, success, message, optimality=None, runs=N
                   f"(tolerance {optimality.tolerance:.0e})",
                   f"  {'feasibility':34} {optimality.feasibility:.2e} "
                   f"(tolerance {optimality.feasibility_tolerance:.0e})"]
-    if runs is not None:
-        lines.append(f"  {'driver runs':34} {runs}")
-    lines.append(f"  {'result':34} {'SUCCESS' if success else 'FAILED'}: {message}")
+    lines += [f"  {'driver runs':34} {result.runs}", f"  {'result':34} {result.message}"]
     return "\n".join(lines)

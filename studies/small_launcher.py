@@ -29,8 +29,7 @@ def main(path=HERE / "small_launcher.toml", quiet=False):
           f"{study.mission.orbit_altitude / 1e3:g} km from latitude {study.mission.latitude:g} "
           f"deg; optimised in {result.wall_time:.1f} s with {result.trajectory_solves} "
           f"trajectory solves ({result.swarm_searches} cold)")
-    print(design_report(result.problem, len(study.stages), result.success, result.message,
-                        result.optimality, result.runs))
+    print(design_report(result))
     figures = plot_case(str(recording), out=RESULTS / study.name)
     print(f"\ncases: {recording}")
     for figure in figures:

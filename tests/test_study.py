@@ -135,8 +135,7 @@ def test_the_recording_and_the_report_hold_the_measured_optimality(optimised):
     assert status["optimality"] <= status["optimality_tolerance"]
     assert status["feasibility"] <= status["feasibility_tolerance"]
     assert status["driver_runs"] == result.runs >= 1
-    report = design_report(result.problem, 2, result.success, result.message,
-                           result.optimality, result.runs)
+    report = design_report(result)
     assert f"{result.optimality.stationarity:.2e}" in report and "SUCCESS" in report
 
 

@@ -16,8 +16,7 @@ def _optimize(args):
     print(f"{study.name}: lift-off mass minimised in {result.wall_time:.1f} s, "
           f"{result.trajectory_solves} trajectory solves "
           f"({result.swarm_searches} needed the particle swarm)")
-    print(design_report(result.problem, len(study.stages), result.success, result.message,
-                        result.optimality, result.runs))
+    print(design_report(result))
     if result.recording:
         print(f"\ncases recorded in {result.recording}")
 
