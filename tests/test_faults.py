@@ -107,9 +107,9 @@ def _alive(processes, within):
 
 def _in_a_point(worker):
     """Whether the worker runs a sweep point: it holds the write lock of the point's
-    temporary case file (mdo.sweep.point)."""
+    temporary case file (mdo.sweep.point), so it has that file open."""
     try:
-        return any(opened.path.endswith("point.h5.lock") for opened in worker.open_files())
+        return any(opened.path.endswith("point.h5") for opened in worker.open_files())
     except psutil.NoSuchProcess:
         return False
 
@@ -151,7 +151,8 @@ def test_1_no_worker_outlives_a_coordinator_killed_by_sigkill(study, tmp_path):
         process.wait()
         for orphan in _alive(family, 0):
             orphan.kill()
-    assert Path(f"{out}.lock").exists()  # left by the killed coordinator, and no obstacle
+    # the killed coordinator's lock went with it: nothing left beside the file, no obstacle
+    assert sorted(tmp_path.iterdir()) == [out]
     with WriteLock(out):
         pass
 
@@ -185,12 +186,12 @@ def test_2_a_second_writer_of_one_file_is_refused_until_the_first_ends(study, tm
         writer.kill()
         writer.wait()
         writer.stdout.close()
-    # killed, its lock is released by the kernel: the lock file it left blocks nothing
-    assert Path(f"{out}.lock").exists()
+    # killed, its lock is released by the kernel, and it leaves nothing to clean up
+    assert sorted(tmp_path.iterdir()) == [out]
     assert main(["sweep", str(study), "--analysis", "--quiet", "--vary",
                  "mission.payload_mass=300", "--out", str(out), "--overwrite"]) == 0
     assert [row["status"] for row in read_points(out)] == ["feasible"]
-    assert not Path(f"{out}.lock").exists()
+    assert sorted(tmp_path.iterdir()) == [out]
 
 
 # 3 ---------------------------------------------------------------------------------------
@@ -280,7 +281,7 @@ def test_7_an_unreachable_scheduler_is_one_line_within_the_stated_timeout(study,
                      "tcp://127.0.0.1:1", "--out", out], capsys, "tcp://127.0.0.1:1",
                     "no Dask scheduler answered within 1 s")
     assert time.monotonic() - started < 10.0
-    assert not out.exists() and not Path(f"{out}.lock").exists()
+    assert list(tmp_path.iterdir()) == []  # nor a lock file
 
 
 # 8 ---------------------------------------------------------------------------------------

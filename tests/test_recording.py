@@ -124,16 +124,15 @@ def test_set_driver_status_and_problem_cases(tmp_path):
 def test_one_writer_per_file_and_no_replacement_without_overwrite(tmp_path):
     """The write lock is held from construction to shutdown (problem.cleanup()) and taken
     again by a later write; an existing file is replaced only with overwrite=True."""
-    path, lock = tmp_path / "twice.h5", tmp_path / "twice.h5.lock"
+    path = tmp_path / "twice.h5"
     problem, recorder = build_problem(path, record_on="problem")
-    assert lock.exists()
     with pytest.raises(ValueError, match=r"twice.h5 is being written by another run "
-                                         rf"\(process {os.getpid()}, lock .*twice.h5.lock\)"):
+                                         rf"\(process {os.getpid()}\)"):
         HDF5Recorder(path, overwrite=True)
     problem.run_model()
     problem.record("first")
     problem.cleanup()
-    assert not lock.exists()
+    assert sorted(tmp_path.iterdir()) == [path]  # the lock is on the file: nothing else
     recorder.set_driver_status(True, "a write after shutdown takes the lock again")
     with pytest.raises(ValueError, match="being written by another run"):
         HDF5Recorder(path, overwrite=True)
@@ -218,7 +217,8 @@ def test_a_run_killed_by_sigkill_keeps_every_reported_case(tmp_path):
         assert np.array_equal(last.get_val("x"), [reported - 1.0])
         assert last.vehicle() == VEHICLE
         assert reader.success is None
-    assert Path(f"{path}.lock").exists()  # left by the killed writer, and no obstacle:
+    # the killed writer's lock went with it: nothing left beside the file, no obstacle
+    assert sorted(path.parent.glob("killed.h5*")) == [path]
     HDF5Recorder(path, overwrite=True).close()
 
 

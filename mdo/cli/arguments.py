@@ -6,6 +6,8 @@ import argparse
 import os
 from pathlib import Path
 
+from mdo.recording.lock import writable_problem
+
 
 def integer_at_least(low):
     """An argparse type: an integer of at least low."""
@@ -20,16 +22,21 @@ def integer_at_least(low):
     return parse
 
 
-def check_output(path, inputs=(), exists_ok=False, hint="give --overwrite to replace it"):
+def check_output(path, inputs=(), exists_ok=False, hint="give --overwrite to replace it",
+                 hdf5=False):
     """Refuse to write the output file at path when it is one of the input files, a
-    folder, an existing file (unless exists_ok; hint says how to allow it), or in a place
-    where no file can be made."""
+    folder, read-only (for root too), an existing file (unless exists_ok; hint says how to
+    allow it), or in a place where no file can be made; hdf5: an HDF5 file, which must be
+    a regular file (not /dev/null or another device: HDF5 reads back what it writes)."""
     path = Path(path)
     if path.exists() and any(os.path.samefile(path, other) for other in inputs
                              if os.path.exists(other)):
         raise ValueError(f"output file {path} is an input of the command; name another file")
     if path.is_dir():
         raise ValueError(f"output file {path} is a folder; name a file")
+    problem = writable_problem(path)
+    if problem and (hdf5 or "read-only" in problem):
+        raise ValueError(f"cannot write output file {path}: {problem}")
     if path.exists() and not exists_ok:
         raise ValueError(f"output file {path} exists; {hint}")
     folder = path.absolute().parent

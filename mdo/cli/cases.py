@@ -20,11 +20,12 @@ def _cases(args):
     with case_reader(args.file) as reader:
         rows = case_listing(reader)
         status = reader.driver_status
-        damaged = list(reader.damaged)
+        damaged, unverified = list(reader.damaged), list(reader.unverified)
     if args.json:
         print(json.dumps({"file": args.file, "cases": rows, "driver_status": status,
                           "damaged": [{"name": name, "reason": reason}
-                                      for name, reason in damaged]}))
+                                      for name, reason in damaged],
+                          "unverified": unverified}))
         return
     print(f"{'index':>5}  {'counter':>7}  {'feasible':8}  {'objectives':24}  name")
     for row in rows:
@@ -34,6 +35,9 @@ def _cases(args):
               f"  {objectives:24}  {row['name']}")
     for name, reason in damaged:
         print(f"damaged: {name} ({reason}), not listed")
+    if unverified:
+        print(f"{len(unverified)} cases carry no checksum (written before lv-mdo recorded "
+              "them): read unverified")
     if status["success"] is not None:
         print(f"driver: {'success' if status['success'] else 'failure'}  {status['message']}")
 

@@ -10,7 +10,7 @@ def _optimize(args):
     study = load_study(args.study)
     out = args.out or study.recording
     if out:
-        check_output(out, [args.study], exists_ok=args.overwrite)
+        check_output(out, [args.study], exists_ok=args.overwrite, hdf5=True)
     result = run_study(study, out, progress=None if args.quiet else sys.stderr,
                        overwrite=args.overwrite)
     print(f"{study.name}: lift-off mass minimised in {result.wall_time:.1f} s, "

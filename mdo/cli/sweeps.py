@@ -20,7 +20,7 @@ def _sweep(args):
     sweep = _arguments(args)
     check_output(args.out, [args.study, sweep["study"]],
                  exists_ok=args.overwrite or args.resume,
-                 hint="give --resume to continue it or --overwrite to replace it")
+                 hint="give --resume to continue it or --overwrite to replace it", hdf5=True)
     result = run_sweep(**sweep, workers=args.workers, scheduler=args.scheduler, out=args.out,
                        resume=args.resume, overwrite=args.overwrite,
                        mode="analysis" if args.analysis else "optimize",

@@ -55,11 +55,12 @@ tells the reader how to rebuild the Python value.
 """
 
 import contextlib
+import hashlib
 import importlib.metadata
 import json
+import re
 import time
 import weakref
-from pathlib import Path
 
 import h5py
 import numpy as np
@@ -68,7 +69,7 @@ from openmdao.core.problem import Problem
 from openmdao.core.system import System
 from openmdao.recorders.case_recorder import CaseRecorder
 
-from mdo.recording.lock import WriteLock
+from mdo.recording.lock import WriteLock, writing
 
 FORMAT = "lv-mdo-cases"
 FORMAT_VERSION = 1
@@ -109,6 +110,54 @@ def write_value(group, name, value):
         kind = ("list" if isinstance(value, (list, tuple)) else
                 "array" if isinstance(value, np.ndarray) else "scalar")
     dataset.attrs["py_type"] = kind
+
+
+def case_checksum(group):
+    """The checksum of a recorded case: SHA-256 of the path, type, shape and bytes of
+    every dataset under the case's group, in order of their paths, as "sha256:<hex>".
+    Attributes are not in it (a sweep renames and renumbers the case it keeps)."""
+    datasets = []
+    group.visititems(lambda name, item: datasets.append((name, item))
+                     if isinstance(item, h5py.Dataset) else None)
+    digest = hashlib.sha256()
+    for name, item in sorted(datasets, key=lambda pair: pair[0]):
+        digest.update(f"{name}\0{item.dtype.str}\0{item.shape}\0".encode())
+        value = item[()]
+        if isinstance(value, h5py.Empty):
+            continue
+        array = np.asarray(value)
+        if array.dtype.kind == "O":  # variable-length strings: their bytes, each sized
+            for element in array.ravel():
+                data = element if isinstance(element, bytes) else str(element).encode()
+                digest.update(len(data).to_bytes(8, "little") + data)
+        else:
+            digest.update(np.ascontiguousarray(array).tobytes())
+    return f"sha256:{digest.hexdigest()}"
+
+
+def write_failure(path, error):
+    """An h5py error writing path (a full disk, a device) as one ValueError naming it."""
+    text = str(error)
+    reason = re.search(r"error message = '([^']*)'", text)
+    reason = reason.group(1) if reason else " ".join(text.split())
+    return ValueError(f"cannot write {path}: {reason}")
+
+
+@contextlib.contextmanager
+def open_for_writing(path, mode="a"):
+    """The HDF5 file at path open for writing during the block (readers kept out, see
+    mdo.recording.lock.writing), closed after it; h5py's errors opening, writing or
+    closing it (OSError, RuntimeError) one ValueError naming the file."""
+    with writing(path):
+        try:
+            file = h5py.File(path, mode)
+        except (OSError, RuntimeError) as error:
+            raise write_failure(path, error) from None
+        try:
+            with file:
+                yield file
+        except (OSError, RuntimeError) as error:
+            raise write_failure(path, error) from None
 
 
 def package_versions():
@@ -155,8 +204,8 @@ class HDF5Recorder(CaseRecorder):
         super().__init__(record_viewer_data)
         self._filepath = str(filepath)
         self._lock = WriteLock(self._filepath)
-        self._lock.acquire()
-        if not overwrite and Path(self._filepath).exists():
+        self._lock.acquire()  # creates the file when there is none
+        if not overwrite and not self._lock.created:
             self._lock.release()
             raise ValueError(f"{self._filepath} exists: pass overwrite=True to replace it, "
                              "or choose another file")
@@ -166,6 +215,8 @@ class HDF5Recorder(CaseRecorder):
         self._started = set()
         self._driver = None
         self._status_set = False
+        if self._lock.created:  # a new file: made whole now, so never left empty
+            self._create()      # (an existing one is replaced at start-up only)
 
     @property
     def filepath(self):
@@ -193,17 +244,17 @@ class HDF5Recorder(CaseRecorder):
         self._started.add(recording_requester)
 
     @contextlib.contextmanager
-    def _writing(self):
-        """The file open for appending during the block, closed (so flushed) after it; the
-        write lock taken again if a shutdown released it."""
+    def _writing(self, mode="a"):
+        """The file open for appending (mode "a") or made anew ("w") during the block,
+        closed (so flushed) after it, readers kept out meanwhile; the write lock taken
+        again if a shutdown released it."""
         self._lock.acquire()
-        with h5py.File(self._filepath, "a") as file:
+        with open_for_writing(self._filepath, mode) as file:
             yield file
 
     def _create(self):
         """Create the file (replacing an old one) with the format, user metadata, versions."""
-        self._lock.acquire()
-        with h5py.File(self._filepath, "w") as file:
+        with self._writing("w") as file:
             file.attrs.update(format=FORMAT, format_version=FORMAT_VERSION,
                               created=time.strftime("%Y-%m-%dT%H:%M:%S%z"))
             user = file.create_group("metadata/user")
@@ -270,6 +321,7 @@ class HDF5Recorder(CaseRecorder):
         group.attrs.update(name=name, counter=self._counter, source=source,
                            timestamp=metadata["timestamp"], success=bool(metadata["success"]),
                            msg=metadata["msg"] or "", groups=" ".join(group), **attrs)
+        group.attrs["checksum"] = case_checksum(group)
         group.attrs["complete"] = True
 
     def record_iteration_driver(self, recording_requester, data, metadata):

@@ -1,8 +1,14 @@
 """Read an HDF5Recorder file with OpenMDAO's CaseReader vocabulary.
 
-Only complete cases are seen: marked complete, with every group they were written with.
-So a file left by a killed run reads like a finished one, minus the final driver status;
-a case marked complete but lacking a group is damaged, listed apart (`damaged`). Values
+Only complete cases are seen: marked complete, with every group they were written with
+and values matching their checksum. So a file left by a killed run reads like a finished
+one, minus the final driver status; a case marked complete but lacking a group, or whose
+values do not match its checksum (corrupted), is damaged, listed apart (`damaged`). Cases
+written before checksums were recorded have none: they are read unverified, as before,
+and named in `unverified`. The file is opened for each read and closed after it, under a
+read lock that keeps the writer of a running study or sweep out meanwhile
+(mdo.recording.lock), so a reader sees every write whole, and a run can go on while
+readers read. Values
 come in model units unless units are asked for; design variables and responses come in
 the units the driver declared for them, as OpenMDAO's Case does.
 
@@ -12,12 +18,14 @@ lv-mdo file, of a newer format version, without a complete case (and why), or da
 """
 
 import contextlib
+import os
 
 import h5py
 import numpy as np
 from openmdao.utils.units import convert_units
 
-from mdo.recording.hdf5_recorder import FORMAT, FORMAT_VERSION
+from mdo.recording.hdf5_recorder import FORMAT, FORMAT_VERSION, case_checksum
+from mdo.recording.lock import reading
 
 INFINITE_BOUND = 1e29  # OpenMDAO's unset bounds are +-1e30
 # A constraint is met within 1e-5 of max(1, |bound|): SLSQP holds constraints to its own
@@ -37,29 +45,42 @@ def damage_reported(path):
         raise ValueError(f"{path} is damaged: {reason}") from None
 
 
+@contextlib.contextmanager
 def open_case_file(path):
-    """The lv-mdo case (or sweep) file at path, open for reading, its format and format
-    version checked."""
-    try:
-        file = h5py.File(path, "r", locking=False)
-    except FileNotFoundError:
-        raise ValueError(f"no case file {path}") from None
-    except OSError:
-        raise ValueError(f"{path} is not an HDF5 file (or its header is damaged)") from None
-    try:
-        with damage_reported(path):
-            kind, version = file.attrs.get("format"), file.attrs.get("format_version")
-        if kind != FORMAT:
-            raise ValueError(f"{path} is not an lv-mdo case file (HDF5Recorder)")
-        if not isinstance(version, (int, np.integer)):
-            raise ValueError(f"{path} is damaged: its format_version is {version!r}")
-        if version > FORMAT_VERSION:
-            raise ValueError(f"{path} has format_version {version}, newer than the "
-                             f"{FORMAT_VERSION} this lv-mdo reads: read it with a newer lv-mdo")
-    except ValueError:
-        file.close()
-        raise
-    return file
+    """The lv-mdo case (or sweep) file at path, open for reading during the block, its
+    format and format version checked; no write of the file runs meanwhile
+    (mdo.recording.lock.reading), so the block sees whole writes only, even while a run
+    writes the file."""
+    with reading(path):
+        try:
+            file = h5py.File(path, "r", locking=False)
+        except FileNotFoundError:
+            raise ValueError(f"no case file {path}") from None
+        except OSError:
+            empty = os.path.isfile(path) and os.path.getsize(path) == 0
+            raise ValueError(f"{path} is empty, not an HDF5 file" if empty else
+                             f"{path} is not an HDF5 file (or its header is damaged)") from None
+        with file:
+            with damage_reported(path):
+                kind, version = file.attrs.get("format"), file.attrs.get("format_version")
+            if kind != FORMAT:
+                raise ValueError(f"{path} is not an lv-mdo case file (HDF5Recorder)")
+            if not isinstance(version, (int, np.integer)):
+                raise ValueError(f"{path} is damaged: its format_version is {version!r}")
+            if version > FORMAT_VERSION:
+                raise ValueError(f"{path} has format_version {version}, newer than the "
+                                 f"{FORMAT_VERSION} this lv-mdo reads: read it with a newer "
+                                 "lv-mdo")
+            yield file
+
+
+def case_corruption(group):
+    """"corrupted: ..." when the case's checksum does not match its datasets, "" when it
+    does or when the case has none (files written before checksums: read unverified)."""
+    stored = group.attrs.get("checksum")
+    if stored is None or case_checksum(group) == stored:
+        return ""
+    return "corrupted: its values do not match the checksum recorded with them"
 
 
 def case_damage(group):
@@ -249,45 +270,47 @@ class HDF5CaseReader:
 
     def __init__(self, path):
         self.path = str(path)
-        self._file = open_case_file(self.path)
-        try:
+        with open_case_file(self.path) as file:
             with damage_reported(self.path):
-                self._index()
-                empty = "" if self._keys else self._why_empty()
+                self._index(file)
+                empty = "" if self._keys else self._why_empty(file)
                 if not empty:
-                    self._read_metadata()
-        except ValueError:
-            self._file.close()
-            raise
+                    self._read_metadata(file)
         if empty:
-            self._file.close()
             raise ValueError(f"{self.path} holds no complete case: {empty}")
 
-    def _index(self):
-        """Keys, names and sources of the complete cases; name and damage of the damaged."""
+    def _index(self, file):
+        """Keys, names and sources of the complete cases; name and damage of the damaged
+        (their checksums verified); names of the cases without a checksum."""
         self._keys, self._names, self._sources = [], [], []
-        self.damaged = []  # (name, what it lacks) of each case marked complete but not whole
-        cases = self._file["cases"]
+        self.damaged = []  # (name, what is wrong) of each case marked complete but not whole
+        self.unverified = []  # names of the complete cases without a checksum (older files)
+        self._verified = {}  # key -> the checksum verified (None: none)
+        cases = file["cases"]
         for key in cases:
-            attrs = cases[key].attrs
+            group = cases[key]
+            attrs = group.attrs
             if not attrs.get("complete", False):
                 continue
-            damage = case_damage(cases[key])
+            damage = case_damage(group) or case_corruption(group)
             if damage:
                 self.damaged.append((attrs["name"], damage))
                 continue
+            self._verified[key] = attrs.get("checksum")
+            if "checksum" not in attrs:
+                self.unverified.append(attrs["name"])
             self._keys.append(key)
             self._names.append(attrs["name"])
             self._sources.append(attrs["source"])
 
-    def _why_empty(self):
+    def _why_empty(self, file):
         """Why the file has no complete case, as text."""
         if self.damaged:
             name, damage = self.damaged[0]
             return f"{len(self.damaged)} damaged (case {name} is {damage})"
-        if self._file.attrs.get("kind") != "sweep":
+        if file.attrs.get("kind") != "sweep":
             return "its run stopped (or is still running) before recording one"
-        points = self._file["points"]
+        points = file["points"]
         finished = sum(bool(points[key].attrs.get("complete", False)) for key in points)
         if not finished:
             return "no point of the sweep has finished (it stopped, or is still running, " \
@@ -295,14 +318,14 @@ class HDF5CaseReader:
         return (f"none of the {finished} finished points of the sweep has one (each failed; "
                 "mdo.sweep.read_points gives their reasons)")
 
-    def _read_metadata(self):
-        root = _attrs(self._file)
+    def _read_metadata(self, file):
+        root = _attrs(file)
         # success and message; a study adds the measured optimality (see the recorder)
         self.driver_status = {"success": root.get("success"), "message": root.get("message")}
         self.driver_status.update({key: root[key] for key in (
             "optimality", "optimality_tolerance", "feasibility", "feasibility_tolerance",
             "driver_runs") if key in root})
-        metadata = self._file["metadata"]
+        metadata = file["metadata"]
         self.metadata = read_value(metadata["user"])
         self.versions = _attrs(metadata["versions"])
         self.variables = _attrs_of_members(metadata["variables"])
@@ -319,8 +342,8 @@ class HDF5CaseReader:
         self.close()
 
     def close(self):
-        """Close the file."""
-        self._file.close()
+        """Nothing to close: the reader opens the file for each read and closes it after
+        (so that a run writing it goes on); kept for CaseReader compatibility."""
 
     def __len__(self):
         return len(self._keys)
@@ -362,28 +385,56 @@ class HDF5CaseReader:
         return [name for name, origin in zip(self._names, self._sources)
                 if source is None or origin == source]
 
-    def get_case(self, name_or_index):
-        """A complete case by name (the first of that name) or by index (negative: from the
-        end); a damaged case by name is a ValueError saying what it lacks."""
+    def _key(self, name_or_index):
+        """The key of a complete case by name (the first of that name) or by index
+        (negative: from the end); a damaged case by name is a ValueError saying why."""
         if isinstance(name_or_index, (int, np.integer)):
             if not -len(self._keys) <= name_or_index < len(self._keys):
                 raise ValueError(f"case index {name_or_index} out of range: {self.path} "
                                  f"holds {len(self._keys)} cases")
-            key = self._keys[name_or_index]
-        elif name_or_index in self._names:
-            key = self._keys[self._names.index(name_or_index)]
-        else:
-            damage = dict(self.damaged).get(name_or_index)
+            return self._keys[name_or_index]
+        if name_or_index in self._names:
+            return self._keys[self._names.index(name_or_index)]
+        damage = dict(self.damaged).get(name_or_index)
+        if damage:
+            raise ValueError(f"case {name_or_index!r} of {self.path} is damaged: {damage}")
+        raise ValueError(f"no case {name_or_index!r} in {self.path}")
+
+    def _read_cases(self, keys):
+        """The HDF5Case of each key, read in one opening of the file. A case verified when
+        the file was opened is verified again only if its checksum changed since (a sweep
+        keeps a better result of a point in its place)."""
+        found = []
+        with open_case_file(self.path) as file:
+            with damage_reported(self.path):
+                for key in keys:
+                    group = file["cases"].get(key)
+                    if group is not None and not group.attrs.get("complete", False):
+                        group = None  # a sweep killed while rewriting it
+                    damage = "" if group is None else case_damage(group) or (
+                        "" if group.attrs.get("checksum") == self._verified.get(key)
+                        else case_corruption(group))
+                    found.append((key, group is None, damage,
+                                  HDF5Case(self, group) if group is not None and not damage
+                                  else None))
+        for key, gone, damage, case in found:
+            name = self._names[self._keys.index(key)]
+            if gone:
+                raise ValueError(f"case {name!r} is no longer in {self.path}: the file was "
+                                 "replaced since it was opened")
             if damage:
-                raise ValueError(f"case {name_or_index!r} of {self.path} is damaged: {damage}")
-            raise ValueError(f"no case {name_or_index!r} in {self.path}")
-        with damage_reported(self.path):
-            return HDF5Case(self, self._file["cases"][key])
+                raise ValueError(f"case {name!r} of {self.path} is damaged: {damage}")
+        return [case for *_, case in found]
+
+    def get_case(self, name_or_index):
+        """A complete case by name (the first of that name) or by index (negative: from the
+        end); a damaged case by name is a ValueError saying what it lacks."""
+        return self._read_cases([self._key(name_or_index)])[0]
 
     def get_cases(self, source=None):
         """Every complete case (of one source when given), in recording order."""
-        return [self.get_case(number) for number, origin in enumerate(self._sources)
-                if source is None or origin == source]
+        return self._read_cases([key for key, origin in zip(self._keys, self._sources)
+                                 if source is None or origin == source])
 
 
 def case_reader(path):

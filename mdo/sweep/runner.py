@@ -184,11 +184,11 @@ def run_sweep(study, vary, lhs=None, seed=0, workers=1, client=None, scheduler=N
     passes = MAX_PASSES if continuation and mode == "optimize" else 0
     near = neighbours(plan)
     started = time.perf_counter()
-    with WriteLock(out):
+    with WriteLock(out) as lock:
         executor, owned = _executor(workers, client, scheduler)
         with owned or contextlib.nullcontext(), executor or contextlib.nullcontext():
             runs = open_sweep(out, text, name, plan, mode, seed, lhs, passes, resume,
-                              overwrite)
+                              overwrite, exists=not lock.created)
             for number in range(passes + 1):
                 if not _pass(number, plan, mode, near, runs, executor, out, progress):
                     break  # the pass before changed no point

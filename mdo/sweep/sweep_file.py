@@ -30,7 +30,8 @@ read it as is::
                            max_violation, wall_time, solve_time, worker_pid, complete
         design/<name>      its final design variables (driver units; none if failed)
 
-The file is opened for each write and closed after it (which flushes it). A run's point
+The file is opened for each write and closed after it (which flushes it), readers kept
+out during the write (mdo.recording.lock), so they see only whole records. A run's point
 (when kept) is written whole and marked complete before its run, and a run is complete
 last: so a sweep killed at any moment leaves a readable file, and a resumed sweep reruns
 every run without a complete record, rewriting any partly written point. The readers
@@ -47,8 +48,10 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from mdo.recording.hdf5_recorder import FORMAT, FORMAT_VERSION, package_versions, write_value
-from mdo.recording.reader import case_damage, damage_reported, open_case_file, read_value
+from mdo.recording.hdf5_recorder import (FORMAT, FORMAT_VERSION, open_for_writing,
+                                         package_versions, write_value)
+from mdo.recording.reader import (case_corruption, case_damage, damage_reported, open_case_file,
+                                  read_value)
 from mdo.sweep.continuation import IMPROVEMENT, OWN
 
 SWEEP_VERSION = 2
@@ -93,16 +96,19 @@ def _description(plan, mode, seed, lhs, passes):
 
 
 def open_sweep(path, study_text, name, plan, mode, seed, lhs, passes, resume,
-               overwrite=False):
+               overwrite=False, exists=None):
     """Create the sweep file (resume=False; an existing file is a ValueError unless
     overwrite=True) or check that it holds this very sweep (resume=True, then with passes
-    the continuation passes allowed); returns its complete runs (read_runs)."""
+    the continuation passes allowed); returns its complete runs (read_runs). exists:
+    whether the file existed before its writer locked it (WriteLock.created; None: look)."""
     sweep = _description(plan, mode, seed, lhs, passes)
+    if exists is None:
+        exists = Path(path).exists()
     if not resume:
-        if not overwrite and Path(path).exists():
+        if not overwrite and exists:
             raise ValueError(f"{path} exists: pass overwrite=True to replace it, "
                              "resume=True to finish the sweep it holds, or choose another file")
-        with h5py.File(path, "w") as file:
+        with open_for_writing(path, "w") as file:
             file.attrs.update(format=FORMAT, format_version=FORMAT_VERSION, kind="sweep",
                               sweep_version=SWEEP_VERSION,
                               created=time.strftime("%Y-%m-%dT%H:%M:%S%z"))
@@ -113,7 +119,7 @@ def open_sweep(path, study_text, name, plan, mode, seed, lhs, passes, resume,
             for group in ("cases", "points", "runs"):
                 file.create_group(group)
         return []
-    if not Path(path).exists():
+    if not exists:
         raise ValueError(f"resume=True, but there is no sweep file {path} to resume")
     with _reading(path) as file:
         stored = read_value(file["metadata/user"])
@@ -130,7 +136,7 @@ def write_point(path, result, point, seed, text, run):
     """Write the PointResult of run (a run_record) as what its point keeps, whole (its case
     too), marking both complete last."""
     key = f"{result.index:06d}"
-    with h5py.File(path, "a") as file:
+    with open_for_writing(path) as file:
         for group in ("points", "cases"):
             if key in file[group]:  # the result kept before, or left partly written
                 del file[f"{group}/{key}"]
@@ -177,7 +183,7 @@ def _run_key(run):
 
 def write_run(path, run):
     """Write a run_record whole, marking it complete last."""
-    with h5py.File(path, "a") as file:
+    with open_for_writing(path) as file:
         key = _run_key(run)
         if key in file["runs"]:  # left partly written by a killed sweep
             del file[f"runs/{key}"]
@@ -220,7 +226,7 @@ def finish(path):
     if passes:
         improved = sum(row["start"] != OWN for row in points)
         message += f"; continuation: {improved} improved in {passes} pass(es)"
-    with h5py.File(path, "a") as file:
+    with open_for_writing(path) as file:
         file.attrs.update(success=counts.get("optimal", 0) == len(points), message=message)
     return message
 
@@ -245,6 +251,6 @@ def read_points(path):
             row["history"] = read_value(group["history"])
             case = file["cases"][key] if key in file["cases"] else None
             row["has_case"] = (case is not None and bool(case.attrs.get("complete", False))
-                               and not case_damage(case))
+                               and not case_damage(case) and not case_corruption(case))
             rows.append(row)
     return sorted(rows, key=lambda row: row["index"])
