@@ -27,7 +27,8 @@ from mdo.optimality import OptimalityReport, check_optimality
 from mdo.performance import (PayloadResult, PayloadTable, max_payload, payload_data,
                              payload_summary, payload_table, payload_table_data,
                              payload_table_summary)
-from mdo.recording import HDF5Case, HDF5CaseReader, HDF5Recorder, case_reader
+from mdo.recording import (HDF5Case, HDF5CaseReader, HDF5Recorder, case_reader,
+                           writable_problem)
 from mdo.report import design_report
 from mdo.study import Study, StudyResult, build_problem, load_study, parse_study, run_study
 from mdo.sweep import SweepResult, is_sweep, read_points, read_runs, run_sweep, summary_table
@@ -53,7 +54,7 @@ __all__ = [
     "build_problem", "run_study", "check_optimality", "OptimalityReport", "design_report",
     # recorded cases
     "HDF5Recorder", "HDF5CaseReader", "HDF5Case", "case_reader", "select_case",
-    "case_listing", "case_summary", "mass_breakdown",
+    "case_listing", "case_summary", "mass_breakdown", "writable_problem",
     # inspection: cases side by side, a file as a table, the report of a file
     "compare_cases", "DIFFERENCE_RTOL", "ascent_overlay", "case_table", "case_dataframe",
     "write_csv", "write_json", "study_design_report", "point_design_report", "html_report",

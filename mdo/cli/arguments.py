@@ -6,7 +6,7 @@ import argparse
 import os
 from pathlib import Path
 
-from mdo.recording.lock import writable_problem
+from mdo.api import writable_problem
 
 
 def integer_at_least(low):
