@@ -13,8 +13,10 @@ exception; the reason is its message). An analysis (run_model only) is "feasible
 """
 
 import contextlib
+import glob
 import io
 import os
+import shutil
 import tempfile
 import time
 import traceback
@@ -28,6 +30,14 @@ from mdo.recording import HDF5CaseReader, HDF5Recorder
 from mdo.study import build_problem, parse_study, run_study
 
 MODES = ("optimize", "analysis")
+FOLDER_PREFIX = "mdo-sweep-"  # of a point's temporary folder, then the worker's pid
+
+
+def remove_point_folders(pid):
+    """Remove the temporary folders of the points of worker process pid (one that died,
+    or is about to end without cleaning up)."""
+    for folder in glob.glob(os.path.join(tempfile.gettempdir(), f"{FOLDER_PREFIX}{pid}-*")):
+        shutil.rmtree(folder, ignore_errors=True)
 
 
 @dataclass
@@ -82,7 +92,7 @@ def run_point(index, text, mode="optimize", start=None):
     raises."""
     started = time.perf_counter()
     solve_time = 0.0
-    with tempfile.TemporaryDirectory(prefix="mdo-sweep-") as folder:
+    with tempfile.TemporaryDirectory(prefix=f"{FOLDER_PREFIX}{os.getpid()}-") as folder:
         path = os.path.join(folder, "point.h5")
         try:
             study = parse_study(text, f"point {index}")

@@ -12,10 +12,12 @@ the number of workers, the order of completion, or an interruption and resume.
 Faults: the sweep file is locked against a second writer for the whole sweep
 (mdo.recording.lock) and replaced only with overwrite=True; a Dask scheduler that does not
 answer within SCHEDULER_TIMEOUT is a ValueError naming it, before the sweep file is made;
-local workers end by themselves when their coordinator dies, even by SIGKILL.
+local workers end by themselves when their coordinator dies, even by SIGKILL, and a
+local worker that dies (SIGKILL, out of memory) is replaced, its run run again.
 """
 
 import concurrent.futures
+import concurrent.futures.process
 import contextlib
 import multiprocessing
 import os
@@ -28,12 +30,13 @@ from mdo.recording.lock import WriteLock
 from mdo.study import parse_study
 from mdo.sweep.continuation import MAX_PASSES, OWN, choose, kept_after, neighbours, restarts
 from mdo.sweep.plan import make_plan
-from mdo.sweep.point import MODES, run_point
+from mdo.sweep.point import MODES, remove_point_folders, run_point
 from mdo.sweep.sweep_file import (finish, open_sweep, read_points, read_runs, run_record,
                                   write_point, write_run)
 
 SCHEDULER_TIMEOUT = 10.0  # s to connect to a Dask scheduler before giving up
 PARENT_POLL = 0.5  # s between a local worker's checks that its coordinator lives
+MAX_RENEWALS = 3  # local pools made anew in a row, after a worker died, with nothing done
 
 
 class Progress:
@@ -90,13 +93,58 @@ def _study_text(study):
 
 def _end_with(coordinator):
     """Worker initializer: end this worker as soon as its parent process, the coordinator,
-    is gone, so that a killed sweep leaves no worker computing or waiting forever."""
+    is gone, so that a killed sweep leaves no worker computing or waiting forever (nor
+    its point's temporary folder)."""
     def watch():
         while os.getppid() == coordinator:
             time.sleep(PARENT_POLL)
+        remove_point_folders(os.getpid())
         os._exit(1)  # no one is left to take its result
 
     threading.Thread(target=watch, name="coordinator watch", daemon=True).start()
+
+
+def _quiet_resource_tracker():
+    """Keep multiprocessing's resource tracker of this process from warning of "leaked
+    semaphore objects" when this process is killed: the pool's queues use named
+    semaphores, which the tracker then removes, as it should, with a warning that
+    calls that cleanup a leak. The tracker and the workers take the interpreter's -W
+    options when they start, so this is set before the pool makes its first."""
+    option = "ignore::UserWarning:multiprocessing.resource_tracker"
+    if option not in sys.warnoptions:
+        sys.warnoptions.append(option)
+
+
+class _Pool:
+    """A local process pool (spawn) made anew when one of its workers dies (killed, out
+    of memory): what it ran or had queued is run again by the new one."""
+
+    def __init__(self, workers):
+        self.workers = workers
+        _quiet_resource_tracker()
+        self.executor = self._new()
+
+    def _new(self):
+        return concurrent.futures.ProcessPoolExecutor(
+            self.workers, mp_context=multiprocessing.get_context("spawn"),
+            initializer=_end_with, initargs=(os.getpid(),))
+
+    def submit(self, *args):
+        return self.executor.submit(*args)
+
+    def renew(self):
+        """Replace the broken pool, removing its dead workers' temporary folders."""
+        pids = list(getattr(self.executor, "_processes", None) or {})
+        self.executor.shutdown(wait=True, cancel_futures=True)
+        for pid in pids:
+            remove_point_folders(pid)
+        self.executor = self._new()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.executor.shutdown(wait=True, cancel_futures=True)
 
 
 def _executor(workers, client, scheduler):
@@ -114,26 +162,50 @@ def _executor(workers, client, scheduler):
         return client.get_executor(), owned
     if workers == 1:
         return None, None
-    return concurrent.futures.ProcessPoolExecutor(
-        workers, mp_context=multiprocessing.get_context("spawn"), initializer=_end_with,
-        initargs=(os.getpid(),)), None
+    return _Pool(workers), None
 
 
 def _each(executor, function, calls):
     """Yield (key, function(*args)) for each key: args of calls, in this process or on the
-    executor, in the order they complete."""
+    executor, in the order they complete. When a worker of a local pool dies, the pool is
+    made anew and what had not completed is run again (a ValueError after MAX_RENEWALS
+    renewals in a row that completed nothing)."""
     if executor is None:
         for key, args in calls.items():
             yield key, function(*args)
         return
-    futures = {executor.submit(function, *args): key for key, args in calls.items()}
-    try:
-        for future in concurrent.futures.as_completed(futures):
-            yield futures[future], future.result()
-    except BaseException:
-        for future in futures:
-            future.cancel()
-        raise
+    pending, fruitless = dict(calls), 0
+    while pending:
+        futures = {executor.submit(function, *args): key for key, args in pending.items()}
+        broken = False
+        try:
+            for future in concurrent.futures.as_completed(futures):
+                try:
+                    result = future.result()
+                except concurrent.futures.process.BrokenProcessPool:
+                    broken = True
+                    break
+                del pending[futures[future]]
+                fruitless = 0
+                yield futures[future], result
+        except BaseException:
+            for future in futures:
+                future.cancel()
+            raise
+        if not broken:
+            return
+        for future, key in futures.items():  # completed before the pool broke
+            if key in pending and future.done() and future.exception() is None:
+                del pending[key]
+                fruitless = 0
+                yield key, future.result()
+        fruitless += 1
+        if fruitless > MAX_RENEWALS:
+            raise ValueError(f"the sweep's worker processes died {fruitless} times in a row "
+                             "without finishing a run (killed, or out of memory?); the "
+                             "sweep file keeps what finished: resume=True (--resume) "
+                             "goes on from there")
+        executor.renew()
 
 
 def _pass(number, plan, mode, near, runs, executor, out, progress):
@@ -184,15 +256,15 @@ def run_sweep(study, vary, lhs=None, seed=0, workers=1, client=None, scheduler=N
     passes = MAX_PASSES if continuation and mode == "optimize" else 0
     near = neighbours(plan)
     started = time.perf_counter()
-    with WriteLock(out) as lock:
-        executor, owned = _executor(workers, client, scheduler)
-        with owned or contextlib.nullcontext(), executor or contextlib.nullcontext():
+    executor, owned = _executor(workers, client, scheduler)  # before the lock: the file
+    with owned or contextlib.nullcontext(), executor or contextlib.nullcontext():  # is made
+        with WriteLock(out) as lock:                 # as soon as it is locked, never left empty
             runs = open_sweep(out, text, name, plan, mode, seed, lhs, passes, resume,
                               overwrite, exists=not lock.created)
             for number in range(passes + 1):
                 if not _pass(number, plan, mode, near, runs, executor, out, progress):
                     break  # the pass before changed no point
-        message = finish(out)
+            message = finish(out)
     return SweepResult(str(out), read_points(out), message, time.perf_counter() - started,
                        read_runs(out))
 
