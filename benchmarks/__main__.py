@@ -1,6 +1,6 @@
-"""Run every benchmark and print its figures (about twenty minutes on two cores)."""
+"""Run every benchmark and print its figures (about half an hour on two cores)."""
 
-from benchmarks import (atmosphere_speed, mass_model, payload_capability, study_figures,
+from benchmarks import (atmosphere_speed, mass_model, payload_capability, soak, study_figures,
                         sweep_curves, sweep_speed, trajectory_derivatives, trajectory_speed,
                         solid_launchers, solid_motors, trajectory_3d, validation)
 
@@ -17,3 +17,4 @@ if __name__ == "__main__":
     study_figures.main()
     sweep_speed.main()
     sweep_curves.main()
+    soak.main([])

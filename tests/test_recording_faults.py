@@ -7,8 +7,8 @@ recorder, the readers, `mdo.sweep.run_sweep`):
  2 `mdo cases` while a run writes the file sees complete cases only, never "damaged"
  3 --out at a read-only file (with --overwrite), /dev/full or /dev/null is one line
    naming it and why, and leaves the read-only file as it was
- 4 a resumed sweep prints no "leaked semaphore objects" warning (see test_faults and
-   tests/test_soak.py for the kills)
+ 4 a sweep whose coordinator is SIGKILLed, and its resume, print no "leaked semaphore
+   objects" warning (tests/test_soak.py kills workers too)
  5 the write lock is on the file itself: a killed writer leaves nothing beside its file,
    and a second writer is still refused
 """
@@ -25,6 +25,7 @@ import time
 from pathlib import Path
 
 import h5py
+import psutil
 import pytest
 
 from mdo.cli import main
@@ -33,7 +34,7 @@ from mdo.recording.lock import WriteLock
 from mdo.study import load_study, run_study
 from mdo.sweep import read_points, run_sweep
 from tests.conftest import ROOT, record_small_study
-from tests.test_faults import copy_of, one_line_exit_2
+from tests.test_faults import _alive, _busy_workers, copy_of, one_line_exit_2
 
 
 @pytest.fixture(scope="module")
@@ -186,6 +187,40 @@ def test_3_an_unwritable_output_is_one_line_naming_it(reduced_study, case_file, 
     if before is not None:
         assert out.read_bytes() == before
     assert not Path(f"{out}.lock").exists()
+
+
+# 4 ---------------------------------------------------------------------------------------
+
+def test_4_a_killed_sweep_and_its_resume_warn_of_no_leaked_semaphores(reduced_study,
+                                                                      tmp_path):
+    """The coordinator SIGKILLed while both workers run a point: its resource tracker
+    removes the pool's semaphores without a warning on the run's stderr, and the resume
+    prints none either."""
+    out, log = tmp_path / "killed.h5", tmp_path / "killed.log"
+    command = [sys.executable, "-m", "mdo.cli", "sweep", str(reduced_study), "--analysis",
+               "--vary", "mission.payload_mass=200,300,400", "--workers", "2", "--quiet",
+               "--out", str(out)]
+    with open(log, "w") as stream:
+        process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL,
+                                   stderr=stream)
+    family = []
+    try:
+        coordinator = psutil.Process(process.pid)
+        _busy_workers(coordinator, 2)
+        family = coordinator.children(recursive=True)  # the tracker too
+        process.send_signal(signal.SIGKILL)
+        process.wait()
+        assert _alive(family, 15.0) == []
+    finally:
+        process.kill()
+        process.wait()
+        for orphan in _alive(family, 0):
+            orphan.kill()
+    assert "leaked semaphore" not in log.read_text(), log.read_text()
+    resumed = subprocess.run(command + ["--resume"], cwd=ROOT, capture_output=True,
+                             text=True)
+    assert resumed.returncode == 0 and "leaked" not in resumed.stderr, resumed.stderr
+    assert [row["status"] for row in read_points(out)] == ["feasible"] * 3
 
 
 # 5 ---------------------------------------------------------------------------------------

@@ -3,14 +3,17 @@
 Attach it like SqliteRecorder: ``driver.add_recorder(rec)``, ``problem.add_recorder(rec)`` or
 ``system.add_recorder(rec)``. The file is opened for each write and closed again (which
 flushes it), and a case is marked complete last, so a run killed at any moment (even
-SIGKILL) leaves a file that opens and holds every completed case, and other processes can
-read it while the run goes on. A reader in the recording process must be closed before the
-next case is recorded.
+SIGKILL) leaves a file that opens and holds every completed case. Each write keeps
+readers out while it runs (mdo.recording.lock.writing; HDF5CaseReader reads under the
+matching read lock), so other processes can read the file while the run goes on and see
+whole cases only.
 
-An existing file is replaced only with overwrite=True. From construction to shutdown
-(problem.cleanup()) the recorder holds the file's write lock (mdo.recording.lock,
-`<file>.lock`), so a second writer of the same file is refused with a clear error instead
-of the two interleaving; the kernel releases the lock if the process dies.
+An existing file is replaced only with overwrite=True (at start-up; a new file is made
+at construction, so never left empty). From construction to shutdown (problem.cleanup())
+the recorder holds the file's write lock (mdo.recording.lock, a lock on the file itself),
+so a second writer of the same file is refused with a clear error instead of the two
+interleaving; the kernel releases the lock if the process dies, and nothing is left to
+clean up. h5py's errors writing the file (a full disk) are one ValueError naming it.
 
 File layout::
 
@@ -38,9 +41,11 @@ File layout::
                                or a solver by where it sits: "<path>.nonlinear_solver",
                                "<path>.nonlinear_solver.linesearch"), timestamp, success, msg,
                                abs_err/rel_err (solvers), groups (the groups below that the
-                               case holds, space-separated), complete (written last: a case
-                               without complete = True, or without one of its groups, is
-                               not a complete case)
+                               case holds, space-separated), checksum ("sha256:<hex>" of
+                               its datasets, case_checksum; files before it have none),
+                               complete (written last: a case without complete = True,
+                               without one of its groups, or whose datasets do not match
+                               its checksum, is not a complete case)
         outputs/<abs>, inputs/<abs>, residuals/<abs>
                                datasets of the values, model units, attr units
         extras/<system path or "model">/<name>/...
