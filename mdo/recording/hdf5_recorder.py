@@ -69,6 +69,7 @@ import weakref
 
 import h5py
 import numpy as np
+from h5py import h5d, h5o, h5s
 from openmdao.core.driver import Driver
 from openmdao.core.problem import Problem
 from openmdao.core.system import System
@@ -86,58 +87,85 @@ _DRIVER_GROUPS = (("design_vars", "_designvars"), ("constraints", "_cons"),
                   ("objectives", "_objs"))
 
 
-def write_value(group, name, value):
-    """Store a Python value as group[name] so that the reader rebuilds it (see py_type)."""
+def write_value(group, name, value, written=None, path=""):
+    """Store a Python value as group[name] so that the reader rebuilds it (see py_type).
+    written: a list that gets, for each dataset, what case_checksum reads of it (its path
+    from the case's group, path being that of group; type, shape, content), so that the
+    checksum of a case is made from memory, without reading the file back."""
+    where = f"{path}{name}"
     if isinstance(value, dict):
         sub = group.create_group(name, track_order=True)
         sub.attrs["py_type"] = "dict"
         for key, item in value.items():
-            write_value(sub, str(key), item)
+            write_value(sub, str(key), item, written, f"{where}/")
         return
     if isinstance(value, (list, tuple)) and value and all(isinstance(v, dict) for v in value):
         sub = group.create_group(name, track_order=True)
         sub.attrs["py_type"] = "records"
         for number, item in enumerate(value):
-            write_value(sub, str(number), item)
+            write_value(sub, str(number), item, written, f"{where}/")
         return
     if value is None:
         dataset, kind = group.create_dataset(name, data=h5py.Empty("f8")), "none"
+        entry = (where, "<f8", None, None)
     elif isinstance(value, str):
         dataset = group.create_dataset(name, data=value, dtype=h5py.string_dtype())
-        kind = "str"
+        kind, entry = "str", (where, "|O", (), [value.encode()])
     else:
         array = np.asarray(value)
         if array.dtype.kind in "USO":
-            dataset = group.create_dataset(name, data=array.astype(str).astype(object),
-                                           dtype=h5py.string_dtype())
+            strings = array.astype(str).astype(object)
+            dataset = group.create_dataset(name, data=strings, dtype=h5py.string_dtype())
+            entry = (where, "|O", array.shape, [text.encode() for text in strings.ravel()])
         else:
             dataset = group.create_dataset(name, data=array)
+            entry = (where, array.dtype.str, array.shape, array)
         kind = ("list" if isinstance(value, (list, tuple)) else
                 "array" if isinstance(value, np.ndarray) else "scalar")
     dataset.attrs["py_type"] = kind
+    if written is not None:
+        written.append(entry)
+
+
+def _digest(entries):
+    """The checksum of [(path, dtype.str, shape, content)]: content None (empty), a list
+    of bytes (strings) or an array."""
+    digest = hashlib.sha256()
+    for path, dtype, shape, content in sorted(entries, key=lambda entry: entry[0]):
+        digest.update(f"{path}\0{dtype}\0{shape}\0".encode())
+        if content is None:
+            continue
+        if isinstance(content, list):  # variable-length strings: their bytes, each sized
+            for data in content:
+                digest.update(len(data).to_bytes(8, "little") + data)
+        else:
+            digest.update(np.ascontiguousarray(content).tobytes())
+    return f"sha256:{digest.hexdigest()}"
 
 
 def case_checksum(group):
-    """The checksum of a recorded case: SHA-256 of the path, type, shape and bytes of
-    every dataset under the case's group, in order of their paths, as "sha256:<hex>".
+    """The checksum of a recorded case as stored: SHA-256 of the path (from the case's
+    group), type, shape and content of every dataset under it, in order of their paths,
+    as "sha256:<hex>" (low-level h5py: a case holds a few hundred small datasets).
     Attributes are not in it (a sweep renames and renumbers the case it keeps)."""
-    datasets = []
-    group.visititems(lambda name, item: datasets.append((name, item))
-                     if isinstance(item, h5py.Dataset) else None)
-    digest = hashlib.sha256()
-    for name, item in sorted(datasets, key=lambda pair: pair[0]):
-        digest.update(f"{name}\0{item.dtype.str}\0{item.shape}\0".encode())
-        value = item[()]
-        if isinstance(value, h5py.Empty):
+    names = []
+    h5o.visit(group.id, lambda name, info: names.append(name)
+              if info.type == h5o.TYPE_DATASET else None, info=True)
+    entries = []
+    for name in names:
+        dataset = h5d.open(group.id, name)
+        dtype, space = dataset.dtype, dataset.get_space()
+        path = name.decode()
+        if space.get_simple_extent_type() == h5s.NULL:
+            entries.append((path, dtype.str, None, None))
             continue
-        array = np.asarray(value)
-        if array.dtype.kind == "O":  # variable-length strings: their bytes, each sized
-            for element in array.ravel():
-                data = element if isinstance(element, bytes) else str(element).encode()
-                digest.update(len(data).to_bytes(8, "little") + data)
-        else:
-            digest.update(np.ascontiguousarray(array).tobytes())
-    return f"sha256:{digest.hexdigest()}"
+        array = np.empty(space.shape, dtype=dtype)
+        if array.size:
+            dataset.read(h5s.ALL, h5s.ALL, array)
+        content = ([item if isinstance(item, bytes) else str(item).encode()
+                    for item in array.ravel()] if dtype.kind == "O" else array)
+        entries.append((path, dtype.str, space.shape, content))
+    return _digest(entries)
 
 
 def write_failure(path, error):
@@ -309,24 +337,25 @@ class HDF5Recorder(CaseRecorder):
                                    source, name, data, metadata, model, attrs)
 
     def _write_case_group(self, group, source, name, data, metadata, model, attrs):
+        written = []  # what the checksum is made of
         for kind in ("output", "input", "residual"):
             values = data.get(kind)
             if not values:
                 continue
             sub = group.create_group(f"{kind}s")
             for var, value in values.items():
-                write_value(sub, var, value)
+                write_value(sub, var, value, written, f"{kind}s/")
                 sub[var].attrs["units"] = self._units.get(var, "")
         if model is not None:
             extras = {system.pathname or "model": system.recorded_extras()
                       for system in model.system_iter(recurse=True, include_self=True)
                       if callable(getattr(system, "recorded_extras", None))}
             if extras:
-                write_value(group, "extras", extras)
+                write_value(group, "extras", extras, written)
         group.attrs.update(name=name, counter=self._counter, source=source,
                            timestamp=metadata["timestamp"], success=bool(metadata["success"]),
                            msg=metadata["msg"] or "", groups=" ".join(group), **attrs)
-        group.attrs["checksum"] = case_checksum(group)
+        group.attrs["checksum"] = _digest(written)  # equal to case_checksum(group)
         group.attrs["complete"] = True
 
     def record_iteration_driver(self, recording_requester, data, metadata):
