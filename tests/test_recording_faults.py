@@ -30,6 +30,7 @@ import pytest
 
 from mdo.cli import main
 from mdo.recording import HDF5Recorder, case_reader
+from mdo.recording import lock
 from mdo.recording.lock import WriteLock
 from mdo.study import load_study, run_study
 from mdo.sweep import read_points, run_sweep
@@ -264,3 +265,40 @@ def test_5_a_lock_that_made_the_file_and_wrote_nothing_removes_it(tmp_path):
     with WriteLock(out) as lock:
         assert lock.created and out.exists()
     assert list(tmp_path.iterdir()) == []
+
+
+def test_5_without_ofd_locks_a_lock_file_keeps_one_writer(tmp_path, monkeypatch):
+    """Where the kernel has no OFD locks (macOS), a writer flocks `<file>.lock`."""
+    monkeypatch.setattr(lock, "_OFD", False)
+    out = tmp_path / "elsewhere.h5"
+    with WriteLock(out) as first:
+        assert first.created and not out.exists() and Path(f"{out}.lock").exists()
+        with pytest.raises(ValueError, match=rf"being written by another run \(process "
+                                             rf"{os.getpid()}\)"):
+            WriteLock(out).acquire()
+    assert list(tmp_path.iterdir()) == []
+    record_small_study(out)
+    with case_reader(out) as reader:
+        assert len(reader) > 3 and reader.damaged == []
+    assert sorted(tmp_path.iterdir()) == [out]
+
+
+# a case written while a reader is open --------------------------------------------------
+
+def test_a_case_written_after_the_reader_opened_is_found_by_name(tmp_path):
+    """As `mdo report` of a running sweep does: the reader opened, then a point listed
+    that was written since; the reader finds its case by indexing the file again."""
+    from tests.conftest import build_small_problem
+
+    path = tmp_path / "growing.h5"
+    problem, _ = build_small_problem(path, record_on="problem")
+    problem.run_model()
+    problem.record("first")
+    with case_reader(path) as reader:
+        assert reader.list_cases() == ["first"]
+        problem.record("second")
+        assert reader.get_case("second").name == "second"
+        assert reader.list_cases() == ["first", "second"]
+        with pytest.raises(ValueError, match="no case 'third'"):
+            reader.get_case("third")
+    problem.cleanup()

@@ -18,7 +18,9 @@ same process does not release them. The ranges:
     byte 2 + pid    held by the writer to say who it is (an OFD lock has no owner pid)
 
 A WriteLock on a file that does not exist creates it empty; released before anything was
-written into it, it removes it again. Only a regular file is locked for writing: a
+written into it, it removes it again. Without OFD locks (not Linux: macOS) a writer takes
+an flock(2) on `<file>.lock` instead, which a killed writer leaves behind (the next one
+takes it over and removes it), and reads are not kept apart from writes. Only a regular file is locked for writing: a
 folder, a device (/dev/null, /dev/full) or a file without write permission (for root
 too) is refused with a ValueError naming it and why.
 """
@@ -37,6 +39,9 @@ _WRITER, _DATA, _OWNER = 0, 1, 2
 READ_WAIT = 30.0  # s a reader waits for a write in progress before giving up
 _POLL = 0.005  # s between a reader's attempts
 _BUSY = (errno.EAGAIN, errno.EACCES)  # what F_OFD_SETLK sets when another holds the lock
+# Linux; elsewhere (macOS) a writer flocks `<file>.lock`, which a killed writer leaves
+# behind (the next takes it over and removes it), and reads are not kept apart from writes
+_OFD = hasattr(fcntl, "F_OFD_SETLK")
 
 
 def _lock(descriptor, kind, start, length=1, wait=False):
@@ -108,9 +113,16 @@ class WriteLock:
             except OSError as error:
                 raise self._cannot(error.strerror) from None
 
+    def _busy(self, owner):
+        return ValueError(f"{self.path} is being written by another run (process {owner}): "
+                          "wait for it to end or choose another file")
+
     def acquire(self):
         """Take the lock (nothing to do when held); a ValueError naming the file when
         another writer holds it or the file cannot be written."""
+        if not _OFD:
+            self._acquire_lock_file()
+            return
         while not self.held:
             descriptor, created = self._open()
             if not stat.S_ISREG(os.fstat(descriptor).st_mode):  # replaced in between
@@ -124,10 +136,7 @@ class WriteLock:
                     raise self._cannot(f"{error.strerror} (locking it)") from None
                 owner = _conflict(descriptor, fcntl.F_WRLCK, _OWNER, 0)
                 os.close(descriptor)
-                raise ValueError(
-                    f"{self.path} is being written by another run (process "
-                    f"{'?' if owner is None else owner - _OWNER}): wait for it to end or "
-                    "choose another file") from None
+                raise self._busy("?" if owner is None else owner - _OWNER) from None
             if not self._still_linked(descriptor):  # removed by its last writer: again
                 os.close(descriptor)
                 continue
@@ -136,10 +145,37 @@ class WriteLock:
             # released with the object too, should it be dropped while held
             self._close = weakref.finalize(self, os.close, descriptor)
 
-    def _still_linked(self, descriptor):
-        """Whether the locked descriptor is still the file at path."""
+    def _acquire_lock_file(self):
+        """Without OFD locks: flock(2) on `<path>.lock`, held on an open descriptor."""
+        lock_path = f"{self.path}.lock"
+        while not self.held:
+            problem = writable_problem(self.path)
+            if problem:
+                raise self._cannot(problem)
+            try:
+                descriptor = os.open(lock_path, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o644)
+            except OSError as error:
+                raise self._cannot(f"{error.strerror} (creating its lock file "
+                                   f"{lock_path})") from None
+            try:
+                fcntl.flock(descriptor, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                owner = os.read(descriptor, 32).decode(errors="replace").strip() or "?"
+                os.close(descriptor)
+                raise self._busy(owner) from None
+            if not self._still_linked(descriptor, lock_path):  # removed by its holder
+                os.close(descriptor)
+                continue
+            os.ftruncate(descriptor, 0)
+            os.write(descriptor, f"{os.getpid()}\n".encode())
+            self._descriptor, self.created = descriptor, not os.path.exists(self.path)
+            self._close = weakref.finalize(self, os.close, descriptor)
+
+    def _still_linked(self, descriptor, path=None):
+        """Whether the locked descriptor is still the file at path (default: the
+        output's)."""
         try:
-            return os.path.samestat(os.fstat(descriptor), os.stat(self.path))
+            return os.path.samestat(os.fstat(descriptor), os.stat(path or self.path))
         except FileNotFoundError:
             return False
 
@@ -148,7 +184,10 @@ class WriteLock:
         lock created it and nothing was written into it."""
         if not self.held:
             return
-        if (self.created and os.fstat(self._descriptor).st_size == 0
+        if not _OFD:
+            if self._still_linked(self._descriptor, f"{self.path}.lock"):
+                os.unlink(f"{self.path}.lock")  # while held: no one locks the old file
+        elif (self.created and os.fstat(self._descriptor).st_size == 0
                 and self._still_linked(self._descriptor)):
             os.unlink(self.path)  # while held: a writer that opened it will see it gone
         self._close()
@@ -168,6 +207,8 @@ def writing(path):
     those reading it now; any writer of the file may use it, holder of the WriteLock or
     not. A file that cannot be opened is left to the block to report."""
     try:
+        if not _OFD:
+            raise OSError("no OFD locks")
         descriptor = os.open(path, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o644)
     except OSError:
         yield
@@ -186,6 +227,8 @@ def reading(path, wait=READ_WAIT):
     wait s for a write in progress to end (then a ValueError naming the file). A file
     that cannot be opened is left to the block to report."""
     try:
+        if not _OFD:
+            raise OSError("no OFD locks")
         descriptor = os.open(path, os.O_RDONLY | os.O_CLOEXEC)
     except OSError:
         yield

@@ -279,6 +279,12 @@ class HDF5CaseReader:
         if empty:
             raise ValueError(f"{self.path} holds no complete case: {empty}")
 
+    def _refresh(self):
+        """Index the file again: the cases a running study or sweep wrote since."""
+        with open_case_file(self.path) as file:
+            with damage_reported(self.path):
+                self._index(file)
+
     def _index(self, file):
         """Keys, names and sources of the complete cases; name and damage of the damaged
         (their checksums verified); names of the cases without a checksum."""
@@ -393,6 +399,8 @@ class HDF5CaseReader:
                 raise ValueError(f"case index {name_or_index} out of range: {self.path} "
                                  f"holds {len(self._keys)} cases")
             return self._keys[name_or_index]
+        if name_or_index not in self._names and name_or_index not in dict(self.damaged):
+            self._refresh()  # written since the file was opened? (a run writes it)
         if name_or_index in self._names:
             return self._keys[self._names.index(name_or_index)]
         damage = dict(self.damaged).get(name_or_index)
