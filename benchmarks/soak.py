@@ -22,7 +22,7 @@ warning and no temporary point folder of a dead worker is left. The final files 
 reference: every point's status, objective, largest violation, swept inputs and its
 case's design variables and objectives, exactly (the sweep is deterministic).
 
-`python -m benchmarks.soak [--points 40] [--kills 6] [--seed 0] [--no-dask]`
+`python -m benchmarks.soak [--points 40] [--kills 8] [--seed 0] [--no-dask]`
 """
 
 import argparse
@@ -334,10 +334,12 @@ def soak(points=40, kills=6, seed=0, dask=True, folder=None, schedule=None):
         figures = {"points": points, "reference_wall": time.perf_counter() - started}
         expected = point_figures(reference)
         if schedule is None:
-            # kills spread over the reference's time: most land in a running sweep
-            spacing = figures["reference_wall"] / (kills + 1)
+            # kills spread over the reference's time, so that each lands in a running
+            # sweep (a resume restarts the workers, a kill loses the points they ran)
+            spacing = figures["reference_wall"] / (kills + 2)
             schedule = [(str(rng.choice(["coordinator", "worker"])),
-                         float(rng.uniform(0.3, 1.0) * spacing)) for _ in range(kills)]
+                         float(rng.uniform(0.2, 0.8) * spacing)) for _ in range(kills)]
+        figures["kills_planned"] = len(schedule)
         killed = folder / "killed.h5"
         figures["killed"] = killed_sweep(study, points, killed, folder, schedule, rng)
         figures["killed_differ"] = differences(expected, point_figures(killed))
@@ -354,7 +356,9 @@ def report(figures):
     killed = figures["killed"]
     lines = [f"sweep of {figures['points']} points (reduced default study, analysis mode) "
              f"on 2 workers; reference uninterrupted: {figures['reference_wall']:.1f} s",
-             f"killed run: {killed['coordinator']} coordinator kills, {killed['worker']} "
+             f"killed run: {killed['coordinator'] + killed['worker']} of "
+             f"{figures['kills_planned']} planned kills landed in a running sweep: "
+             f"{killed['coordinator']} coordinator kills, {killed['worker']} "
              f"worker kills, {killed['resumes']} resumes, {killed['reads']} intermediate "
              f"reads (mdo cases, mdo report: all exit 0, none damaged), "
              f"{killed['wall']:.1f} s",
@@ -375,7 +379,7 @@ def report(figures):
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="python -m benchmarks.soak")
     parser.add_argument("--points", type=int, default=40)
-    parser.add_argument("--kills", type=int, default=6)
+    parser.add_argument("--kills", type=int, default=8)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--no-dask", action="store_true")
     args = parser.parse_args(argv)
