@@ -11,6 +11,7 @@ import tomllib
 
 import numpy as np
 
+from components.checks import require_in_range
 from components.constants import SEA_LEVEL_PRESSURE
 from components.trajectory.vehicle import (BOOSTER_FIELDS, Booster, FlightPlan, Stage,
                                            Vehicle, check_frame)
@@ -69,6 +70,9 @@ def _flight_plan(table):
     angles = {key: None if table.get(key) is None
               else np.radians(number(f"trajectory.{key}", table[key]))
               for key in ("pitch_over", "launch_azimuth")}
+    if angles["launch_azimuth"] is not None:
+        require_in_range("trajectory.launch_azimuth", table["launch_azimuth"], 0.0, 360.0,
+                         "deg")
     return FlightPlan(
         number("trajectory.vertical_time", table.get("vertical_time", 10.0)),
         angles["pitch_over"], flag("trajectory.coast", table.get("coast", FlightPlan.coast)),

@@ -26,7 +26,7 @@ from scipy.optimize import minimize_scalar
 from components.trajectory.ascent import lift_off_thrust_to_weight
 from components.trajectory.frames import frame_of
 from components.trajectory.free_flight_3d import plane_inclination
-from components.trajectory.vehicle import blend, blendable
+from components.trajectory.vehicle import blend, blendable, nearest_turn
 
 # Searched when the flight plan leaves the pitch-over free: a grid even in its logarithm
 # (the best is near 0.1 deg for a heavy booster of lift-off thrust-to-weight 1.2, a few
@@ -340,7 +340,8 @@ class TrajectorySolver:
     def _best_azimuth(self, vehicle, plan):
         """Launch azimuth (rad) that minimises the last burn, between the plane-matching
         one of the plan and the first guess, widened by AZIMUTH_MARGIN."""
-        ends = sorted((plan.launch_azimuth, self.frame.first_azimuth()))
+        first = self.frame.first_azimuth()
+        ends = sorted((nearest_turn(plan.launch_azimuth, first), first))
         found = minimize_scalar(lambda azimuth: self._last_burn(vehicle, plan,
                                                                 launch_azimuth=azimuth),
                                 bounds=(ends[0] - AZIMUTH_MARGIN, ends[1] + AZIMUTH_MARGIN),
@@ -385,4 +386,7 @@ def _blend_plan(a, b, s):
         return None if x is None or y is None else (1.0 - s) * x + s * y
     return replace(b, vertical_time=mix(a.vertical_time, b.vertical_time),
                    pitch_over=mix(a.pitch_over, b.pitch_over),
-                   launch_azimuth=mix(a.launch_azimuth, b.launch_azimuth))
+                   launch_azimuth=mix(None if a.launch_azimuth is None or b.launch_azimuth
+                                      is None else nearest_turn(a.launch_azimuth,
+                                                                b.launch_azimuth),
+                                      b.launch_azimuth))

@@ -299,8 +299,16 @@ class FlightPlan:
         require_at_least("gravity turn stages", self.gravity_turn_stages, 1)
         require_choice("frame", self.frame, FRAMES)
         if self.launch_azimuth is not None:
-            require_in_range("launch azimuth", np.degrees(self.launch_azimuth), 0.0, 360.0,
-                             "deg")
+            # one direction, many numbers: a search bracket may pass 0 or 360 deg
+            require_finite("launch azimuth", self.launch_azimuth)
+            object.__setattr__(self, "launch_azimuth",
+                               float(np.mod(self.launch_azimuth, 2.0 * np.pi)))
+
+
+def nearest_turn(angle, reference):
+    """angle (rad) plus the whole turns that bring it within half a turn of reference:
+    the same direction, numbered for a bracket or a blend around reference."""
+    return reference + float(np.mod(angle - reference + np.pi, 2.0 * np.pi) - np.pi)
 
 
 def check_frame(mission, plan):
