@@ -160,7 +160,7 @@ class TrajectoryComp(om.ExplicitComponent):
                           self.options["fairing_stages"])
         azimuth = values.get("launch_azimuth")
         plan = self._plan(float(values["vertical_time"][0]), float(values["pitch_over"][0]),
-                          None if azimuth is None else float(azimuth[0]) % (2.0 * np.pi))
+                          None if azimuth is None else float(azimuth[0]))
         return vehicle, Flight(plan, self._frame, coast)
 
     def vehicle(self, inputs):

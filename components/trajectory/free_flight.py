@@ -12,6 +12,7 @@ import numpy as np
 
 from components.trajectory import swarm
 from components.trajectory.compiled import integrate_free_flight
+from components.constants import EARTH_RADIUS
 from components.trajectory.dynamics import (FREE_FLIGHT_SIZE, GAMMA, LH, Q, H, V,
                                             free_flight_hamiltonian, free_flight_rates, rk4)
 from components.trajectory.shooting import MASS_FLOOR, ShootingProblem
@@ -49,6 +50,11 @@ class FreeFlight(ShootingProblem):
 
     def hamiltonian(self, y, thrust_acc):
         return free_flight_hamiltonian(y, thrust_acc)
+
+    @staticmethod
+    def radius_speed_gamma(states):
+        """(radius, speed, flight-path angle) of states (rows, n), as the model flies them."""
+        return EARTH_RADIUS + states[H], states[V], states[GAMMA]
 
     def terminal(self, final):
         """(h - h*, V - V*, gamma - gamma*) at the end, scaled."""

@@ -94,6 +94,14 @@ class FreeFlight3D(ShootingProblem):
     def hamiltonian(self, y, thrust_acc):
         return hamiltonian_3d(y, thrust_acc)
 
+    @staticmethod
+    def radius_speed_gamma(states):
+        """(radius, speed, flight-path angle) of states (rows, n), inertial."""
+        radius = np.linalg.norm(states[R], axis=0)
+        speed = np.linalg.norm(states[VEL], axis=0)
+        return radius, speed, np.arcsin(np.clip(np.sum(states[R] * states[VEL], axis=0)
+                                                / (radius * speed), -1.0, 1.0))
+
     def integrate(self, arc, y, duration, steps, history):
         return integrate_free_flight(y, duration, arc.mass, arc.mass_flow, arc.thrust,
                                      MASS_FLOOR * arc.mass, steps, history, FREE_FLIGHT_3D)

@@ -18,12 +18,25 @@ import numpy as np
 from scipy.linalg import lu_factor, lu_solve
 from scipy.optimize import root
 
+from components.constants import EARTH_MU, EARTH_RADIUS
+from components.trajectory.sanity import GROUND
+
 MAX_COAST = 3600.0  # s, longest coast tried by the continuation (an hour: past half an orbit
 # of a 700 km orbit, the coast of a low-thrust upper stage to its apogee)
 COAST_FIRST_STEP, COAST_SMALLEST_STEP, COAST_LARGEST_STEP = 20.0, 0.5, 320.0  # s
 MASS_FLOOR = 0.02  # fraction of an arc's initial mass below which its mass is held
 BURN_STEPS = 64  # RK4 steps per burn arc of the exact solve
 COAST_STEPS = 32
+
+
+def perigee_radius(radius, speed, gamma):
+    """Perigee radius (m) of the Kepler orbit through radius r (m), speed V (m/s) and
+    flight-path angle gamma (rad): p / (1 + e), p = (r V cos gamma)^2 / mu, with e from
+    its components along and across the radius, e cos f = r V^2 cos^2(gamma) / mu - 1 and
+    e sin f = r V^2 sin(gamma) cos(gamma) / mu (no cancellation near circular orbits)."""
+    ratio = radius * speed**2 * np.cos(gamma) / EARTH_MU
+    eccentricity = np.hypot(ratio * np.cos(gamma) - 1.0, ratio * np.sin(gamma))
+    return radius * ratio * np.cos(gamma) / (1.0 + eccentricity)
 
 
 @dataclass(frozen=True)
@@ -124,6 +137,23 @@ class ShootingProblem:
         h_end = self.hamiltonian(y, self.last.thrust_vac / end_mass)
         mass_term = (y[self.q_row] - q_start) * self.last.mass_flow / self.last.thrust_vac
         return Propagation(y, h_coast, h_start, h_end, mass_term, records)
+
+    def lowest_altitude(self, z):
+        """Lowest altitude (m) of the free flight of the unknowns z (size,) on every arc.
+        Between the nodes of a coast, a pass through the perigee (the flight-path angle
+        turning from down to up) counts with the perigee of its Kepler orbit, so a coast
+        sampled coarsely cannot cross the Earth unseen."""
+        lowest = np.inf
+        for arc, _, ys in self.propagate(np.asarray(z, dtype=float)[:, None],
+                                         history=True).history:
+            radius, speed, gamma = self.radius_speed_gamma(ys[:, :, 0].T)
+            lowest = min(lowest, float(np.min(radius)) - EARTH_RADIUS)
+            if arc.thrust == 0.0:
+                passes = np.flatnonzero((gamma[:-1] < 0.0) & (gamma[1:] >= 0.0))
+                if passes.size:
+                    lowest = min(lowest, float(np.min(perigee_radius(
+                        radius[passes], speed[passes], gamma[passes]))) - EARTH_RADIUS)
+        return lowest
 
     def transversality(self, run):
         """Residual of the free coast end: H_c - H_b(t_cf) + H_b(t_f) + mdot lm(t_cf).
@@ -259,7 +289,8 @@ class ShootingProblem:
             if residual[-1] < 0.0 <= trial_residual[-1]:
                 weight = residual[-1] / (residual[-1] - trial_residual[-1])
                 found, _, found_converged = self.refine(z + weight * (trial - z))
-                if found_converged and (best is None or found[-1] < best[-1]):
+                if (found_converged and (best is None or found[-1] < best[-1])
+                        and self.lowest_altitude(found) >= GROUND):
                     best = found
             z, residual, step = trial, trial_residual, min(2.0 * step, COAST_LARGEST_STEP)
         return (best, True) if best is not None else (z, False)

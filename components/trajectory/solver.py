@@ -26,6 +26,7 @@ from scipy.optimize import minimize_scalar
 from components.trajectory.ascent import lift_off_thrust_to_weight
 from components.trajectory.frames import frame_of
 from components.trajectory.free_flight_3d import plane_inclination
+from components.trajectory.sanity import FEASIBILITY_RTOL, GROUND, unphysical
 from components.trajectory.vehicle import blend, blendable, nearest_turn
 
 # Searched when the flight plan leaves the pitch-over free: a grid even in its logarithm
@@ -180,11 +181,20 @@ class TrajectorySolver:
                                     frame=frame.name)
         turn_end = frame.turn_end(ascent)
         problem, z, converged = self._free_flight(vehicle, plan, frame.start(ascent))
+        lowest = problem.lowest_altitude(z) if converged else np.inf
+        converged = converged and lowest >= GROUND
         result = self._result(vehicle, plan, problem, z, converged, turn_end)
+        if lowest < GROUND:
+            result.reason = (f"no admissible trajectory: the only extremal found passes "
+                             f"{-lowest / 1e3:.1f} km below the ground in free flight")
         if history:
             result.history = frame.history(ascent, problem, z if converged else None)
             result.max_dynamic_pressure = float(result.history["q"].max())
             result.max_axial_acceleration = float(result.history["axial_acceleration"].max())
+            failed = converged and unphysical(result.history, result.insertion_error)
+            if failed:  # reported as no trajectory: the optimiser gets the stand-in outputs
+                result.reaches_orbit = result.converged = False
+                result.reason = f"no physical trajectory: {failed}"
         return result
 
     def _free_flight(self, vehicle, plan, start):
@@ -200,11 +210,11 @@ class TrajectorySolver:
         coasting = self.frame.problem(vehicle, start, stage, True, self.compiled)
         problem = coasting if plan.coast else direct
         z = self._warm_solve(problem, vehicle, plan)
-        if z is not None:
+        if z is not None and _admissible(problem, z):
             return problem, z, True
         if plan.coast:  # from the warm solution without coast, when the last had none
             z = self._warm_solve(direct, vehicle, plan)
-            if z is not None:
+            if z is not None and _admissible(direct, z):
                 if coasting.coast_pays(z):
                     with_coast, coast_converged = coasting.coast_from(z)
                     if coast_converged:
@@ -213,7 +223,7 @@ class TrajectorySolver:
                 return direct, z, True
         if self._anchor is not None:
             z = self._continue(vehicle, plan, problem)
-            if z is not None:
+            if z is not None and _admissible(problem, z):
                 self.continuations += 1
                 self._remember(problem, z, vehicle, plan)
                 return problem, z, True
@@ -361,7 +371,7 @@ class TrajectorySolver:
         reason = ""
         if not converged:
             reason = "no trajectory reaches the orbit (the shooting solve did not converge)"
-        elif margin < 0.0:
+        elif margin < -FEASIBILITY_RTOL * last.propellant_mass:
             reason = (f"not enough propellant: the last burn needs {used:.1f} kg, "
                       f"{last.propellant_mass:.1f} kg are loaded")
         return TrajectoryResult(
@@ -378,6 +388,12 @@ class TrajectorySolver:
             integrations=problem.integrations, frame=self.frame.name,
             launch_azimuth=float(plan.launch_azimuth if plan.launch_azimuth is not None
                                  else 0.5 * np.pi))
+
+
+def _admissible(problem, z):
+    """Whether the free flight of the unknowns z stays above the ground on every arc: an
+    extremal through the Earth is not a solution, however well it meets the conditions."""
+    return problem.lowest_altitude(z) >= GROUND
 
 
 def _blend_plan(a, b, s):

@@ -17,13 +17,10 @@ import h5py
 import numpy as np
 from openmdao.utils.units import convert_units
 
+from components.trajectory.sanity import FEASIBILITY_RTOL
 from mdo.recording.hdf5_recorder import FORMAT, FORMAT_VERSION
 
 INFINITE_BOUND = 1e29  # OpenMDAO's unset bounds are +-1e30
-# A constraint is met within 1e-5 of max(1, |bound|): SLSQP holds constraints to its own
-# tolerance (1e-6 on scaled values), which the payload sweep showed to reach 2e-6 of the
-# bound at converged optima; 1e-6 called those "infeasible".
-FEASIBILITY_RTOL = 1e-5
 
 
 @contextlib.contextmanager
