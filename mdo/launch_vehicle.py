@@ -69,8 +69,7 @@ class LaunchVehicle(om.Group):
         self._add_trajectory()
         if self.options["sizing"] == "sized":
             self._add_sizing_loop()
-        else:
-            self._add_reserve()
+        self._add_reserve()
 
     def _add_stages(self):
         """Each stage's engines and mass budget (or motor), its inputs promoted as
@@ -224,7 +223,9 @@ class LaunchVehicle(om.Group):
         self.linear_solver = om.DirectSolver()
 
     def _add_reserve(self):
-        """The last stage's propellant margin at insertion as a fraction of its load."""
+        """The last stage's propellant margin at insertion as a fraction of its load: >= 0
+        when the vehicle reaches the orbit (-1 when no trajectory does; a sized stage
+        holds reserve / (1 + reserve) once its loop has converged)."""
         last = f"stage{len(self.options['stages'])}"
         self.add_subsystem("reserve", om.ExecComp(
             "reserve_fraction = margin / loaded", margin={"units": "kg"},

@@ -45,6 +45,9 @@ CONSTRAINTS = {
     "separation_margin": ("separation_margin", 1.0),
     "fineness_ratio": ("aero.fineness_ratio", 1.0),
 }
+# Every study's vehicle reaches the orbit, whatever its file lists: a last-stage margin
+# >= 0 at insertion (a listed propellant_reserve, whose lower bound is >= 0, replaces it).
+REACHES_ORBIT = {"propellant_reserve": {"lower": 0.0}}
 _TOP = {"name", "mission", "vehicle", "trajectory", "stage", "booster", "constraints",
         "driver", "recording"}
 _MISSION = set(MISSION_KEYS)
@@ -175,7 +178,8 @@ def _vehicle(data):
     """The [vehicle] table: sizing, reserve, nose and fairing, checked."""
     table = _table(data, "vehicle", _VEHICLE)
     return {"sizing": _choice("vehicle.sizing", table.get("sizing", DEFAULT_SIZING), SIZINGS),
-            "reserve": _number("vehicle.reserve", table.get("reserve", 0.02), 0.0, 0.5),
+            # a sized stage keeps some reserve, so its margin >= 0 (REACHES_ORBIT) has slack
+            "reserve": _number("vehicle.reserve", table.get("reserve", 0.02), 0.001, 0.5),
             "nose_shape": table.get("nose_shape", "ogive"),
             "nose_fineness": _number("vehicle.nose_fineness", table.get("nose_fineness", 2.0),
                                      0.5, 10.0),
@@ -322,6 +326,13 @@ def _constraints(data, sizing):
     if "propellant_reserve" in constraints and sizing == "sized":
         raise ValueError("constraints.propellant_reserve applies to vehicle.sizing = 'given'; "
                          "a sized last stage carries vehicle.reserve")
+    reserve = constraints.get("propellant_reserve", {})
+    if "lower" not in reserve:
+        if reserve:
+            reserve["lower"] = 0.0  # an upper bound alone: the vehicle still reaches the orbit
+    elif reserve["lower"] < 0.0:
+        raise ValueError(f"constraints.propellant_reserve.lower = {reserve['lower']:g} must be "
+                         ">= 0: every study's vehicle reaches the orbit")
     return constraints
 
 
@@ -455,7 +466,7 @@ def build_problem(study, recorder=None):
         spec.count * q["propellant_mass"].value
         for spec, q in zip(study.boosters, study.booster_inputs))) + study.payload_mass
     problem.model.add_objective("lift_off_mass", ref=10.0 * estimate)
-    for key, bounds in study.constraints.items():
+    for key, bounds in {**REACHES_ORBIT, **study.constraints}.items():
         output, factor = CONSTRAINTS[key]
         scaled = {k: v * factor for k, v in bounds.items()}
         ref = max(abs(v) for v in scaled.values()) or 1.0
