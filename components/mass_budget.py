@@ -303,7 +303,8 @@ class StageMassComp(om.ExplicitComponent):
 
     def setup(self):
         self.add_input("propellant_mass", 10.0e3, units="kg")
-        self.add_input("mixture_ratio", 2.5, desc="oxidiser-to-fuel mass ratio")
+        self.add_input("mixture_ratio", PROPELLANTS[self.options["propellant"]].mixture_ratio,
+                       desc="oxidiser-to-fuel mass ratio")
         self.add_input("diameter", 1.5, units="m")
         self.add_input("engine_mass", 200.0, units="kg", desc="mass of one engine")
         self.add_input("engine_thrust_vac", 1.0e5, units="N", desc="vacuum thrust of one engine")

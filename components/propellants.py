@@ -27,6 +27,7 @@ class Propellant:
     key: str
     oxidizer: Liquid
     fuel: Liquid
+    mixture_ratio: float  # O/F by mass of flown engines: a stage's default
 
 
 LOX = Liquid("LOX", 1141.0, True)
@@ -36,11 +37,15 @@ RP1 = Liquid("RP-1", 810.0, False)
 N2O4 = Liquid("N2O4", 1440.0, False)
 UDMH = Liquid("UDMH", 791.0, False)
 
+# Default mixture ratios, those of flown engines: LOX/RP-1 2.36 (Merlin 1D) and LOX/LH2
+# 6.0 (RS-68, SSME design figures), both in data/validation/real_engines.csv with their
+# sources; LOX/CH4 3.6 (SpaceX's published Raptor figure); N2O4/UDMH 2.67 (RD-253, Proton's
+# first stage, Glushko design bureau figures). Each lies inside its CEA table's range.
 PROPELLANTS = {
-    "lox_rp1": Propellant("lox_rp1", LOX, RP1),
-    "lox_lh2": Propellant("lox_lh2", LOX, LH2),
-    "lox_ch4": Propellant("lox_ch4", LOX, LCH4),
-    "n2o4_udmh": Propellant("n2o4_udmh", N2O4, UDMH),
+    "lox_rp1": Propellant("lox_rp1", LOX, RP1, 2.36),
+    "lox_lh2": Propellant("lox_lh2", LOX, LH2, 6.0),
+    "lox_ch4": Propellant("lox_ch4", LOX, LCH4, 3.6),
+    "n2o4_udmh": Propellant("n2o4_udmh", N2O4, UDMH, 2.67),
 }
 
 

@@ -150,7 +150,7 @@ class PropulsionComp(om.ExplicitComponent):
 
     def setup(self):
         self.add_input("chamber_pressure", 7.0e6, units="Pa")
-        self.add_input("mixture_ratio", 2.5 if self.options["propellant"] != "lox_lh2" else 5.5,
+        self.add_input("mixture_ratio", PROPELLANTS[self.options["propellant"]].mixture_ratio,
                        desc="oxidiser-to-fuel mass ratio")
         self.add_input("expansion_ratio", 20.0, desc="nozzle exit-to-throat area ratio")
         self.add_input("engine_thrust_vac", 1.0e5, units="N", desc="vacuum thrust of one engine")

@@ -30,7 +30,7 @@ from components.trajectory.component import TrajectoryComp
 from components.trajectory.vehicle import FRAMES, FlightPlan, Mission
 from mdo.solid_stage import (SOLID_INPUTS, BoosterGroup, SolidStageGroup,
                              SolidStageSpec)
-from mdo.stage import STAGE_INPUTS, StageGroup, StageSpec  # noqa: F401  (StageSpec: API)
+from mdo.stage import StageGroup, StageSpec  # noqa: F401  (StageSpec: API)
 
 # Summerfield criterion: a nozzle flowing full at sea level needs p_exit >= 0.4 p_ambient
 # (Sutton & Biblarz, Rocket Propulsion Elements, 9th ed., sec. 3.3).
@@ -83,7 +83,7 @@ class LaunchVehicle(om.Group):
             stage = f"stage{i + 1}"
             top = i == len(specs) - 1
             solid = isinstance(spec, SolidStageSpec)
-            inputs = SOLID_INPUTS if solid else STAGE_INPUTS
+            inputs = SOLID_INPUTS if solid else spec.inputs()
             group = (SolidStageGroup(spec=spec, lower_stage=i == 0) if solid
                      else StageGroup(spec=spec, fairing=top))
             self.add_subsystem(stage, group,

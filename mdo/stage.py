@@ -15,10 +15,11 @@ from components.mass_budget import (FEED_LINE_LOSS, INJECTOR_DROP_FRACTION, STRU
 from components.propellants import PROPELLANTS
 from components.propulsion import CYCLE_ISP_FACTOR, PropulsionComp
 
-# Inputs of each stage as StageGroup promotes them: units and default value.
-STAGE_INPUTS = {"propellant_mass": ("kg", 1.0e4), "diameter": ("m", 1.5),
-                "chamber_pressure": ("Pa", 7.0e6), "mixture_ratio": (None, 2.3),
-                "expansion_ratio": (None, 20.0), "engine_thrust_vac": ("N", 1.0e5)}
+# Inputs of each stage as StageGroup promotes them, but for its mixture ratio (whose
+# default is its propellant's): units and default value. StageSpec.inputs() has them all.
+_INPUTS = {"propellant_mass": ("kg", 1.0e4), "diameter": ("m", 1.5),
+           "chamber_pressure": ("Pa", 7.0e6), "expansion_ratio": (None, 20.0),
+           "engine_thrust_vac": ("N", 1.0e5)}
 
 
 @dataclass(frozen=True)
@@ -32,6 +33,10 @@ class StageSpec:
     tvc_actuation: str = "hydraulic"
     structure: str = "aluminium"
     lower_stage: bool = False  # the first stage, under the whole stack
+
+    def inputs(self):
+        """{input: (units, default)} of the stage, the mixture ratio its propellant's."""
+        return {**_INPUTS, "mixture_ratio": (None, PROPELLANTS[self.propellant].mixture_ratio)}
 
     def describe(self):
         """One line for people."""
@@ -104,5 +109,5 @@ class StageGroup(om.Group):
             exit_diameter={"units": "m"}, diameter={"units": "m"}),
             promotes_inputs=["diameter"], promotes_outputs=["nozzle_fit"])
         self.connect("engine.exit_diameter", "nozzle_fit.exit_diameter")
-        for name, (units, value) in STAGE_INPUTS.items():
+        for name, (units, value) in spec.inputs().items():
             self.set_input_defaults(name, value, units=units)

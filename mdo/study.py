@@ -29,7 +29,7 @@ from mdo.launch_vehicle import DEFAULT_SIZING, SIZINGS, LaunchVehicle
 from mdo.mission_table import MISSION_KEYS, mission_from_table
 from mdo.progress import DriverProgress
 from mdo.solid_stage import SOLID_INPUTS, BoosterSpec, SolidStageSpec
-from mdo.stage import STAGE_INPUTS, StageSpec
+from mdo.stage import StageSpec
 from mdo.recording import HDF5Recorder
 
 DESIGN_QUANTITIES = ("propellant_mass", "chamber_pressure", "expansion_ratio",
@@ -278,8 +278,8 @@ def _stage(table, where, last_sized):
                 raise ValueError(f"{where}.propellant_mass is sized by the trajectory "
                                  "(vehicle.sizing = 'sized'): give a first guess, not bounds")
             quantities[key] = _quantity(f"{where}.{key}", table.get(key, 0.0), 0.0, 1e8)
-        elif key not in table and key == "mixture_ratio":
-            quantities[key] = Quantity(STAGE_INPUTS[key][1])
+        elif key not in table and key == "mixture_ratio":  # that of the propellant's engines
+            quantities[key] = Quantity(spec.inputs()[key][1])
         else:
             _required(table, where, (key,))
             quantities[key] = _quantity(f"{where}.{key}", table[key], *_RANGES[key])
