@@ -74,11 +74,17 @@ def _move_to(problem, design):
 
 
 def _better(a, b):
-    """Whether outcome (objective, feasibility) a beats b: feasible first, then lighter."""
+    """Whether outcome (objective, feasibility, checked) a beats b: feasible first; then,
+    between objectives equal within IMPROVEMENT, a checked optimum; then lighter (a
+    restart that reached the check 2e-9 heavier was discarded for the unchecked point)."""
     a_ok, b_ok = a[1] <= FEASIBILITY_TOLERANCE, b[1] <= FEASIBILITY_TOLERANCE
     if a_ok != b_ok:
         return a_ok
-    return a[0] < b[0] if a_ok else a[1] < b[1]
+    if not a_ok:
+        return a[1] < b[1]
+    if a[2] != b[2] and abs(a[0] - b[0]) <= IMPROVEMENT * abs(b[0]):
+        return a[2]
+    return a[0] < b[0]
 
 
 def _run(problem, progress):
@@ -135,11 +141,11 @@ def optimise(problem, progress=None):
             driver_success, message = _run(problem, progress)
             runs += 1
             report = check_optimality(problem)
-            score = (_objective(problem), report.feasibility)
+            score = (_objective(problem), report.feasibility, report.passed)
             if best is None or _better(score, best[0]):
                 best = (score, _design(problem), report)
             improved = previous is None or _better(
-                (score[0] * (1.0 + IMPROVEMENT), score[1]), previous)
+                (score[0] * (1.0 + IMPROVEMENT), score[1], False), previous[:2] + (False,))
             stalls = 0 if improved else stalls + 1
             if report.passed or stalls >= STALLS or runs > MAX_RESTARTS:
                 break
@@ -171,7 +177,7 @@ def multistart(problem, starts, seed, progress=None):
         set_design(problem, dict(zip(variables, values)))
         outcome = optimise(problem, progress)
         runs += outcome.runs
-        score = (_objective(problem), outcome.optimality.feasibility)
+        score = (_objective(problem), outcome.optimality.feasibility, outcome.success)
         summary.append({"objective": score[0], "passed": outcome.success})
         if best is None or _better(score, best[0]):
             best = (score, _design(problem), outcome)

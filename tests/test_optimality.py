@@ -5,6 +5,7 @@ import numpy as np
 import openmdao.api as om
 import pytest
 
+from mdo.checked_optimum import _better
 from mdo.optimality import check_optimality
 
 
@@ -205,3 +206,14 @@ def test_design_variable_in_declared_units():
     problem.set_val("a", 10.0, units="deg")
     problem.run_model()
     assert not check_optimality(problem).passed
+
+
+def test_a_checked_optimum_beats_an_unchecked_point_of_the_same_mass():
+    # the 400 kg point of the payload sweep: a restart reached the check 3.4e-5 kg
+    # (1.6e-9) heavier and was discarded for the unchecked first run's point
+    unchecked, checked = (20709.09057, 8.4e-9, False), (20709.09060, 8.0e-11, True)
+    assert _better(checked, unchecked) and not _better(unchecked, checked)
+    # beyond the improvement threshold the lighter one wins, checked or not
+    assert _better((20700.0, 0.0, False), checked)
+    # feasibility first
+    assert _better((20800.0, 0.0, False), (20000.0, 1.0, True))
