@@ -87,6 +87,15 @@ class FreeFlight(ShootingProblem):
         return np.array([-1.0, -1.0, -1.0, 0.05 * available]), np.array([1.0, 1.0, 1.0,
                                                                           longest])
 
+    def costate_sizes(self, costates):
+        """Typical sizes of (lh, lV, lg): their common magnitude in the units of
+        costate_scale times that scale. lh and lg differ by the square of the speed
+        (seven orders of magnitude at orbital speed), so one size for the three, as for a
+        block of the 3D problem, made the step of lh larger than lh itself and Newton
+        fail from a solution 10 kg of payload away (examples/boosted.toml near 12.5 t)."""
+        scale = self.costate_scale()
+        return max(np.linalg.norm(costates / scale), 1e-12) * scale
+
     def costate_scale(self):
         """Typical sizes of (lh, lV, lg): (1/V0, 1, V0) balance the three terms of H.
 

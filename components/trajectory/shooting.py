@@ -150,6 +150,13 @@ class ShootingProblem:
             z[:self.costates] /= -h_end
         return z
 
+    def costate_sizes(self, costates):
+        """Typical size of each costate, for the finite-difference steps and the scaling
+        of Newton: the norm of its block (costates of one kind and scale)."""
+        return np.concatenate([np.full(stop - start, max(np.linalg.norm(costates[start:stop]),
+                                                         1e-12))
+                               for start, stop in self.costate_blocks])
+
     def _system(self, z0, fixed_coast):
         """(free unknowns mask, number of conditions, typical sizes, full(u), equations(u))
         of the conditions; equations(u) returns the residuals and their Jacobian, a
@@ -159,10 +166,8 @@ class ShootingProblem:
         fixed = self.coast and fixed_coast
         free = np.arange(self.size) != n if fixed else np.ones(self.size, bool)
         rows = self.size - 1 if fixed else self.size
-        typical = np.concatenate([np.full(stop - start, max(np.linalg.norm(z0[start:stop]),
-                                                            1e-12))
-                                  for start, stop in self.costate_blocks]
-                                 + [np.maximum(np.abs(z0[n:]), 1.0)])[free]
+        typical = np.concatenate((self.costate_sizes(z0[:n]),
+                                  np.maximum(np.abs(z0[n:]), 1.0)))[free]
         steps = 1e-6 * typical
 
         def full(unknowns):
