@@ -14,7 +14,8 @@ from components.atmosphere import atmosphere
 from components.propellants import PROPELLANTS
 from components.propulsion import CYCLE_ISP_FACTOR, engine_performance
 from components.trajectory.component import TrajectoryComp, trajectory_problem
-from components.trajectory.solver import TrajectoryResult, TrajectorySolver
+from components.trajectory.solver import (MARGIN_TOLERANCE, FlightStart, TrajectoryResult,
+                                          TrajectorySolver)
 from components.trajectory.vehicle import FlightPlan, Mission, Stage, Vehicle, vehicle_tables
 from mdo.cases import case_listing, case_summary, mass_breakdown, select_case
 from mdo.flight import flight_data, flight_summary, fly
@@ -32,7 +33,8 @@ from mdo.report import design_report
 from mdo.study import Study, StudyResult, build_problem, load_study, parse_study, run_study
 from mdo.sweep import SweepResult, is_sweep, read_points, read_runs, run_sweep, summary_table
 from mdo.sweep.description import read_description
-from mdo.vehicle_file import load_vehicle, parse_vehicle, vehicle_toml
+from mdo.vehicle_file import (load_start, load_vehicle, parse_start, parse_vehicle,
+                              vehicle_toml)
 
 _PLOTS = {"plot_ascent": "mdo.plots", "plot_case": "mdo.plots",
           "plot_payload_curves": "mdo.plots", "plot_sweep": "mdo.sweep.plots"}
@@ -42,12 +44,14 @@ __all__ = [
     "atmosphere", "engine_performance", "PROPELLANTS", "CYCLE_ISP_FACTOR",
     # the trajectory of a fixed vehicle
     "Vehicle", "Stage", "Mission", "FlightPlan", "TrajectorySolver", "TrajectoryResult",
+    "MARGIN_TOLERANCE",
     "TrajectoryComp", "trajectory_problem", "fly", "flight_data", "flight_summary",
     # payload capability of a fixed vehicle
     "max_payload", "payload_table", "PayloadResult", "PayloadTable", "payload_data",
     "payload_summary", "payload_table_data", "payload_table_summary",
     # vehicle files
-    "load_vehicle", "parse_vehicle", "vehicle_tables", "vehicle_toml",
+    "load_vehicle", "parse_vehicle", "load_start", "parse_start", "FlightStart",
+    "vehicle_tables", "vehicle_toml",
     # studies: the coupled model, its optimisation and the verdict
     "LaunchVehicle", "StageSpec", "Study", "StudyResult", "load_study", "parse_study",
     "build_problem", "run_study", "check_optimality", "OptimalityReport", "design_report",

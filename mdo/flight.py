@@ -76,9 +76,12 @@ def flight_data(result):
     return data
 
 
-def fly(vehicle, mission, plan, seed=0):
-    """Solve the optimal ascent of the vehicle; a TrajectoryResult."""
-    return TrajectorySolver(mission, plan, seed).solve(vehicle)
+def fly(vehicle, mission, plan, seed=0, start=None):
+    """Solve the optimal ascent of the vehicle; a TrajectoryResult. start: a FlightStart
+    (a vehicle file's [trajectory.start], `mdo.vehicle_file.parse_start`) where the solve
+    starts, the extremal of a recorded solution; the usual search when None or when
+    Newton does not converge from it."""
+    return TrajectorySolver(mission, plan, seed, start=start).solve(vehicle)
 
 
 def flight_summary(name, result):

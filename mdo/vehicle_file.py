@@ -12,6 +12,7 @@ import tomllib
 import numpy as np
 
 from components.constants import SEA_LEVEL_PRESSURE
+from components.trajectory.start import FlightStart
 from components.trajectory.vehicle import (BOOSTER_FIELDS, Booster, FlightPlan, Stage,
                                            Vehicle, check_frame)
 from mdo.file_values import flag, number
@@ -21,7 +22,10 @@ from mdo.toml_writer import to_toml
 _SECTIONS = {
     "mission": {key: key in ("payload_mass", "orbit_altitude") for key in MISSION_KEYS},
     "trajectory": {"vertical_time": False, "pitch_over": False, "coast": False,
-                   "gravity_turn_stages": False, "frame": False, "launch_azimuth": False},
+                   "gravity_turn_stages": False, "frame": False, "launch_azimuth": False,
+                   "start": False},
+    "trajectory.start": {"costates": True, "last_burn_duration": True,
+                         "coast_duration": False},
     "aerodynamics": {"reference_area": False, "diameter": False, "cd": True, "mach": False},
     "stage": {"propellant_mass": True, "inert_mass": True, "thrust_vac": True, "isp_vac": True,
               "exit_area": False, "fairing_mass": False},
@@ -142,6 +146,33 @@ def _boosters(tables):
     return tuple(boosters)
 
 
+def parse_start(data, plan):
+    """The FlightStart of the [trajectory.start] table of a parsed vehicle file (None
+    without one): the free flight's unknowns at a recorded solution, written by `mdo show
+    --vehicle-toml`, where `mdo fly` starts its first solve. `plan` is the file's
+    FlightPlan (the frame sets the number of costates, the coast whether one may be given)."""
+    table = data.get("trajectory", {}).get("start")
+    if table is None:
+        return None
+    _check_keys("trajectory.start", table, _SECTIONS["trajectory.start"])
+    costates = table["costates"]
+    count = 6 if plan.frame == "3d" else 3
+    if not isinstance(costates, list) or len(costates) != count:
+        raise ValueError(f"trajectory.start.costates = {costates!r} must list {count} numbers "
+                         f"(the {plan.frame} model's initial costates)")
+    costates = tuple(number("trajectory.start.costates", value) for value in costates)
+    burn = number("trajectory.start.last_burn_duration", table["last_burn_duration"])
+    if not burn > 0.0:
+        raise ValueError(f"trajectory.start.last_burn_duration = {burn!r} must be > 0 s")
+    coast = table.get("coast_duration")
+    if coast is not None:
+        coast = number("trajectory.start.coast_duration", coast)
+        if not plan.coast or coast < 0.0:
+            raise ValueError(f"trajectory.start.coast_duration = {coast!r} needs "
+                             "trajectory.coast = true and must be >= 0 s")
+    return FlightStart(costates, burn, coast)
+
+
 def parse_vehicle(data):
     """(name, Vehicle, Mission, FlightPlan) from the parsed TOML of a vehicle file."""
     name = _check_top(data)
@@ -170,9 +201,17 @@ def load_vehicle(path):
     return parse_vehicle(data)
 
 
+def load_start(path):
+    """The FlightStart of the vehicle file at path (parse_start), or None."""
+    with open(path, "rb") as stream:
+        data = tomllib.load(stream)
+    return parse_start(data, parse_vehicle(data)[3])
+
+
 def vehicle_toml(tables, comment=""):
     """The text of a vehicle file holding tables (as vehicle_tables gives them), after a
     `# comment` line when comment is given; checked to read back with parse_vehicle."""
     text = to_toml(tables)
-    parse_vehicle(tomllib.loads(text))
+    data = tomllib.loads(text)
+    parse_start(data, parse_vehicle(data)[3])
     return (f"# {comment}\n" if comment else "") + text

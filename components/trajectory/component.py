@@ -30,7 +30,7 @@ from components.aerodynamics import MACH_GRID
 from components.trajectory.implicit_derivatives import (DIFFERENTIATED, OUTPUTS, Flight,
                                                          evaluate, sensitivities)
 from components.trajectory.frames import SphericalFrame
-from components.trajectory.solver import TrajectorySolver
+from components.trajectory.solver import FlightStart, TrajectorySolver
 from components.trajectory.vehicle import (FRAMES, STAGE_FIELDS, Booster, FlightPlan, Mission,
                                            Stage, Vehicle, vehicle_tables)
 
@@ -169,12 +169,16 @@ class TrajectoryComp(om.ExplicitComponent):
 
     def recorded_extras(self):
         """What a recorder stores with each case besides the outputs: the time history of
-        the last solve and the vehicle flown, as the tables of a vehicle file."""
+        the last solve and the vehicle flown, as the tables of a vehicle file, with the
+        solution's unknowns as its [trajectory.start]."""
         if self.result is None:
             return {}
-        return {"trajectory": dict(self.result.history),
-                "vehicle": vehicle_tables(self.pathname or "vehicle", self._vehicle,
-                                          self.options["mission"], self._solver.plan)}
+        tables = vehicle_tables(self.pathname or "vehicle", self._vehicle,
+                                self.options["mission"], self._solver.plan)
+        start = FlightStart.of(self.result)
+        if start is not None:  # mdo fly starts there, so it flies back the same extremal
+            tables["trajectory"]["start"] = start.table()
+        return {"trajectory": dict(self.result.history), "vehicle": tables}
 
     def _flight(self, flight):
         """The flight of the last solve: with or without coast as its solution."""

@@ -25,6 +25,7 @@ from scipy.optimize import minimize_scalar
 
 from components.trajectory.ascent import lift_off_thrust_to_weight
 from components.trajectory.frames import frame_of
+from components.trajectory.start import FlightStart  # noqa: F401 (solver's input, re-exported)
 from components.trajectory.free_flight_3d import plane_inclination
 from components.trajectory.vehicle import blend, blendable
 
@@ -51,6 +52,17 @@ SWARM_ATTEMPTS = 4  # seeds tried, from the solver's own, before a cold solve gi
 # continuation from the last solved vehicle: first step, smallest step (fractions of the
 # way), and the most steps tried
 CONTINUATION_FIRST_STEP, CONTINUATION_SMALLEST_STEP, CONTINUATION_STEPS = 0.5, 1.0 / 512, 60
+# A propellant margin this far below zero (kg) is zero to round-off: the vehicle reaches the
+# orbit. The one test of the verdict (`margin_suffices`): the study's `feasible` output, `mdo
+# fly` and the max-payload search all take it from here. A design whose reserve is
+# constrained to zero ends at -8e-10 kg, and re-flown it must not flip to "short of orbit".
+MARGIN_TOLERANCE = 1e-6
+
+
+def margin_suffices(margin):
+    """Whether a last-stage propellant margin (kg) reaches the orbit: margin >=
+    -MARGIN_TOLERANCE."""
+    return margin >= -MARGIN_TOLERANCE
 
 
 @dataclass
@@ -91,8 +103,9 @@ class TrajectorySolver:
     frame may not.
     """
 
-    def __init__(self, mission, plan, seed=0, compiled=True):
+    def __init__(self, mission, plan, seed=0, compiled=True, start=None):
         self.mission, self.plan, self.seed, self.compiled = mission, plan, seed, compiled
+        self.start = start  # FlightStart of the first solve, or None
         self.frame = frame_of(mission, plan)
         self._warm = {}  # unknown vector of the last full solve, per problem size
         self._jacobians = {}  # and the Jacobian of the conditions there
@@ -199,6 +212,9 @@ class TrajectorySolver:
         direct = self.frame.problem(vehicle, start, stage, False, self.compiled)
         coasting = self.frame.problem(vehicle, start, stage, True, self.compiled)
         problem = coasting if plan.coast else direct
+        z = self._started(direct, coasting, vehicle, plan)
+        if z is not None:
+            return z
         z = self._warm_solve(problem, vehicle, plan)
         if z is not None:
             return problem, z, True
@@ -228,6 +244,23 @@ class TrajectorySolver:
                 coasting.integrations += direct.integrations
                 return coasting, with_coast, True
         return direct, z, converged
+
+    def _started(self, direct, coasting, vehicle, plan):
+        """(problem, z, True) solved from the FlightStart when this is the solver's first
+        solve and Newton converges from it, else None (the usual path decides)."""
+        start = self.start
+        if start is None or self._warm or self._anchor is not None:
+            return None
+        coast = start.coast_duration is not None
+        problem = coasting if coast else direct
+        z0 = start.unknowns()
+        if (coast and not plan.coast) or z0.size != problem.size:
+            return None
+        z, _, converged = problem.refine(z0)
+        if not converged:
+            return None
+        self._remember(problem, z, vehicle, plan)
+        return problem, z, True
 
     def _warm_solve(self, problem, vehicle, plan):
         """z of `problem` from the last solution of its size (chord iterations with the
@@ -360,7 +393,7 @@ class TrajectorySolver:
         reason = ""
         if not converged:
             reason = "no trajectory reaches the orbit (the shooting solve did not converge)"
-        elif margin < 0.0:
+        elif not margin_suffices(margin):
             reason = (f"not enough propellant: the last burn needs {used:.1f} kg, "
                       f"{last.propellant_mass:.1f} kg are loaded")
         return TrajectoryResult(

@@ -6,7 +6,7 @@ import json
 import numpy as np
 
 from mdo.api import (CYCLE_ISP_FACTOR, PROPELLANTS, atmosphere, engine_performance,
-                     flight_data, flight_summary, fly, load_vehicle, max_payload,
+                     flight_data, flight_summary, fly, load_start, load_vehicle, max_payload,
                      payload_data, payload_summary)
 from mdo.cli.arguments import integer_at_least
 
@@ -55,7 +55,8 @@ def _fly(args):
 
     name, vehicle, mission, plan = load_vehicle(args.vehicle)
     payload = max_payload(vehicle, mission, plan, seed=args.seed) if args.max_payload else None
-    result = payload.trajectory if payload else fly(vehicle, mission, plan, seed=args.seed)
+    result = payload.trajectory if payload else fly(vehicle, mission, plan, seed=args.seed,
+                                                    start=load_start(args.vehicle))
     paths = plot_ascent(result.history, args.plot, title=name) if (
         args.plot and result.history) else []
     if args.json:
