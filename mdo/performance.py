@@ -17,21 +17,24 @@ import numpy as np
 from scipy.optimize import brentq
 
 from components.checks import require_finite, require_in_range
-from components.trajectory.solver import TrajectoryResult, TrajectorySolver
+from components.trajectory.solver import TrajectoryResult, TrajectorySolver, margin_suffices
 from components.trajectory.vehicle import Mission, check_frame
 from mdo.flight import flight_data, flight_summary
 
 PAYLOAD_TOLERANCE = 1e-3  # kg: the reported payload is within this of the root
 BRACKET_STEPS = 40  # payloads tried at most to find one that falls short of the orbit
 OVERSHOOT = 1.5  # the next trial goes this many times the secant's distance to its root
+CHECK_STEPS = 3  # cold flights of the payload found, each lowering it by the secant
 
 
 @dataclass
 class PayloadResult:
     """The largest payload (kg) that reaches the orbit, or why there is none.
 
-    trajectory: the ascent at that payload (at zero payload when infeasible; None when
-    the orbit could not even be posed). solves: trajectory solves used."""
+    trajectory: the ascent at that payload, flown as `mdo fly` flies it (a fresh solver)
+    when checked; when infeasible, the last ascent the search solved, at
+    `trajectory_payload`; None when the orbit could not even be posed. solves: trajectory
+    solves used."""
 
     feasible: bool
     payload_mass: float  # kg; nan when infeasible
@@ -39,6 +42,7 @@ class PayloadResult:
     solves: int = 0
     trajectory: TrajectoryResult | None = None
     wall_time: float = 0.0  # s
+    trajectory_payload: float = math.nan  # kg: the payload `trajectory` was flown with
 
 
 @dataclass
@@ -66,34 +70,39 @@ class _NoTrajectory(Exception):
     """A payload inside the bracket whose ascent has no solution (ends the search)."""
 
 
-def max_payload(vehicle, mission, plan, seed=0):
+def max_payload(vehicle, mission, plan, seed=0, check=True):
     """The largest payload of `vehicle` that reaches the orbit of `mission` flown as
     `plan`; a PayloadResult. The vehicle's own payload mass is the first guess.
+
+    With check (what `mdo fly --max-payload` does), the payload found is flown again as
+    `mdo fly` flies it, by a fresh solver with the same seed, and lowered by the secant
+    until that flight reaches the orbit too (at most CHECK_STEPS times), so the payload
+    reported flies cold and the ascent reported is that cold flight.
 
     A vehicle short of the orbit with no payload is an infeasible result with the
     reason; a mission the plan's model cannot fly is a ValueError (check_frame)."""
     check_frame(mission, plan)
     started = time.perf_counter()
     solver = TrajectorySolver(mission, plan, seed)
-    solved = {}
+    solved, flights = {}, [0]
 
     def solve(payload):
         if payload not in solved:
             solved[payload] = solver.solve(replace(vehicle, payload_mass=payload))
         return solved[payload]
 
-    def outcome(feasible, payload, reason, trajectory):
-        return PayloadResult(feasible, payload, reason, len(solved), trajectory,
-                             time.perf_counter() - started)
+    def outcome(feasible, payload, reason, at, trajectory=None):
+        return PayloadResult(feasible, payload, reason, len(solved) + flights[0],
+                             trajectory or solve(at), time.perf_counter() - started, at)
 
     empty = solve(0.0)
     if not empty.reaches_orbit:
         return outcome(False, math.nan, f"cannot reach the orbit even with no payload: "
-                       f"{empty.reason}", empty)
+                       f"{empty.reason}", 0.0)
     low, high = _bracket(solve, vehicle.payload_mass or max(empty.propellant_margin, 1.0))
     if high is None:
         return outcome(False, math.nan, f"no payload up to {low:.1f} kg falls short of the "
-                       "orbit: the search for the largest one did not end", solve(low))
+                       "orbit: the search for the largest one did not end", low)
 
     def margin(payload):
         result = solve(payload)
@@ -105,10 +114,26 @@ def max_payload(vehicle, mission, plan, seed=0):
         root = brentq(margin, low, high, xtol=PAYLOAD_TOLERANCE)
     except _NoTrajectory as error:
         return outcome(False, math.nan, f"the search for the largest payload stopped {error}",
-                       solve(low))
-    if margin(root) < 0.0:  # the root lies within the tolerance below: stay on its safe side
+                       low)
+    if not margin_suffices(margin(root)):  # the root lies within the tolerance below
         root = max(root - PAYLOAD_TOLERANCE, low)
-    return outcome(True, root, "", solve(root))
+    if not check:
+        return outcome(True, root, "", root)
+    slope = (solve(high).propellant_margin - solve(low).propellant_margin) / (high - low)
+    reason = ""
+    for _ in range(CHECK_STEPS):
+        flights[0] += 1
+        cold = TrajectorySolver(mission, plan, seed).solve(replace(vehicle, payload_mass=root))
+        if cold.reaches_orbit:
+            return outcome(True, root, "", root, cold)
+        if not cold.converged or not slope < 0.0:
+            reason = cold.reason
+            break
+        # short by a little: another steering optimum; lower the payload by the secant
+        root = max(root + cold.propellant_margin / -slope - PAYLOAD_TOLERANCE, low)
+        reason = cold.reason
+    return outcome(True, root, f"flown as mdo fly flies it (a fresh solver), the payload "
+                   f"found does not reach the orbit: {reason}", root)
 
 
 def _bracket(solve, trial):
@@ -124,7 +149,7 @@ def _bracket(solve, trial):
         if not result.converged:
             trial = 0.5 * (low + trial)
             continue
-        if result.propellant_margin < 0.0:
+        if not margin_suffices(result.propellant_margin):
             return low, trial
         slope = (result.propellant_margin - margin_low) / (trial - low)
         low, margin_low = trial, result.propellant_margin
@@ -167,7 +192,8 @@ def payload_table(vehicle, mission, plan, altitudes, inclinations, seed=0):
             except ValueError as error:
                 column.append(PayloadResult(False, math.nan, str(error)))
                 continue
-            cell = max_payload(replace(vehicle, payload_mass=guess), orbit, plan, seed)
+            cell = max_payload(replace(vehicle, payload_mass=guess), orbit, plan, seed,
+                               check=False)
             guess = cell.payload_mass if cell.feasible else guess
             column.append(cell)
         columns.append(column)
@@ -183,7 +209,7 @@ def payload_data(result):
             "payload_wall_time_s": result.wall_time}
     if result.trajectory is not None:
         data.update(flight_data(result.trajectory))
-    if not result.feasible:
+    if result.reason:  # infeasible, or a payload its cold flight does not confirm
         data["reason"] = result.reason
     return data
 
@@ -193,11 +219,15 @@ def payload_summary(name, result):
     search = f"{result.solves} trajectory solves, {result.wall_time:.2f} s"
     if result.feasible:
         lines = [f"{name}: max payload {result.payload_mass:.1f} kg ({search})"]
+        if result.reason:
+            lines.append(f"  note: {result.reason}")
     else:
         lines = [f"{name}: no payload reaches the orbit ({search})",
                  f"  reason: {result.reason}"]
     if result.trajectory is not None:
-        label = "at the max payload" if result.feasible else "with no payload"
+        at = result.trajectory_payload
+        label = ("at the max payload" if result.feasible else "with no payload" if at == 0.0
+                 else f"at a payload of {at:.1f} kg")
         lines.append(flight_summary(f"{name} {label}", result.trajectory))
     return "\n".join(lines)
 

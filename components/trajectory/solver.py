@@ -21,7 +21,7 @@ import time
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from scipy.optimize import minimize_scalar
+from scipy.optimize import minimize, minimize_scalar
 
 from components.trajectory.ascent import lift_off_thrust_to_weight
 from components.trajectory.frames import frame_of
@@ -48,6 +48,10 @@ AZIMUTH_TOLERANCE = np.radians(1e-3)
 # A solve of a vehicle near the last one (same free angles) first searches its free angles
 # within these of the last ones: a factor of the pitch-over, an angle of the azimuth.
 NEAR_PITCH_FACTOR, NEAR_AZIMUTH = 1.1, np.radians(0.2)
+# Both free: Nelder-Mead on (pitch-over, azimuth) from the angles searched one by one;
+# its first simplex steps (rad), and its tolerances on the angles (rad) and the last burn (s)
+JOINT_STEP = np.radians((0.02, 0.05))
+JOINT_TOLERANCE, JOINT_BURN_TOLERANCE, JOINT_EVALUATIONS = np.radians(1e-3), 1e-6, 120
 SWARM_ATTEMPTS = 4  # seeds tried, from the solver's own, before a cold solve gives up
 # continuation from the last solved vehicle: first step, smallest step (fractions of the
 # way), and the most steps tried
@@ -143,6 +147,8 @@ class TrajectorySolver:
         if free:
             plan = self._near_last_angles(vehicle, plan, free) or self._searched_angles(
                 vehicle, plan, free)
+            if len(free) == 2:
+                plan = self._joint_angles(vehicle, plan)
             self._last_angles = {key: getattr(plan, key) for key in free}
         return self._fly(vehicle, plan, history=True)
 
@@ -158,6 +164,27 @@ class TrajectorySolver:
         if "launch_azimuth" in free:
             plan = replace(plan, launch_azimuth=self._best_azimuth(vehicle, plan))
         return plan
+
+    def _joint_angles(self, vehicle, plan):
+        """The plan with the pitch-over and launch azimuth that minimise the last burn
+        together (Nelder-Mead from the plan's, which one search per angle found): the
+        two are coupled, and searched one after the other a cold solve and the warm
+        solves of a max-payload search ended 0.1 deg of azimuth apart on Falcon 9,
+        0.11 kg of margin."""
+        x0 = np.array([plan.pitch_over, plan.launch_azimuth])
+        simplex = x0 + np.array([[0.0, 0.0], [JOINT_STEP[0], 0.0], [0.0, JOINT_STEP[1]]])
+
+        def cost(x):
+            return self._last_burn(vehicle, plan, pitch_over=float(x[0]),
+                                   launch_azimuth=float(x[1]))
+
+        start = cost(x0)
+        found = minimize(cost, x0, method="Nelder-Mead",
+                         options={"initial_simplex": simplex, "xatol": JOINT_TOLERANCE,
+                                  "fatol": JOINT_BURN_TOLERANCE, "maxfev": JOINT_EVALUATIONS})
+        if not found.fun < start or not PITCH_OVER_RANGE[0] / 2 <= found.x[0] <= 0.5 * np.pi:
+            return plan
+        return replace(plan, pitch_over=float(found.x[0]), launch_azimuth=float(found.x[1]))
 
     def _near_last_angles(self, vehicle, plan, free):
         """The plan with its free angles chosen by Brent searches in narrow brackets
