@@ -1,6 +1,7 @@
-"""Run every benchmark and print its figures (about twenty minutes on two cores)."""
+"""Run every benchmark and print its figures (about twenty-five minutes on two cores)."""
 
-from benchmarks import (atmosphere_speed, mass_model, payload_capability, study_figures,
+from benchmarks import (atmosphere_speed, mass_model, payload_capability, payload_consistency,
+                        study_figures,
                         sweep_curves, sweep_speed, trajectory_derivatives, trajectory_speed,
                         solid_launchers, solid_motors, trajectory_3d, validation)
 
@@ -14,6 +15,7 @@ if __name__ == "__main__":
     trajectory_3d.main()
     trajectory_derivatives.main()
     payload_capability.main()
+    payload_consistency.main()
     study_figures.main()
     sweep_speed.main()
     sweep_curves.main()
