@@ -14,8 +14,7 @@ from components.atmosphere import atmosphere
 from components.propellants import PROPELLANTS
 from components.propulsion import CYCLE_ISP_FACTOR, engine_performance
 from components.trajectory.component import TrajectoryComp, trajectory_problem
-from components.trajectory.solver import (MARGIN_TOLERANCE, FlightStart, TrajectoryResult,
-                                          TrajectorySolver)
+from components.trajectory.solver import FlightStart, TrajectoryResult, TrajectorySolver
 from components.trajectory.vehicle import FlightPlan, Mission, Stage, Vehicle, vehicle_tables
 from mdo.cases import case_listing, case_summary, mass_breakdown, select_case
 from mdo.flight import flight_data, flight_summary, fly
@@ -44,7 +43,6 @@ __all__ = [
     "atmosphere", "engine_performance", "PROPELLANTS", "CYCLE_ISP_FACTOR",
     # the trajectory of a fixed vehicle
     "Vehicle", "Stage", "Mission", "FlightPlan", "TrajectorySolver", "TrajectoryResult",
-    "MARGIN_TOLERANCE",
     "TrajectoryComp", "trajectory_problem", "fly", "flight_data", "flight_summary",
     # payload capability of a fixed vehicle
     "max_payload", "payload_table", "PayloadResult", "PayloadTable", "payload_data",

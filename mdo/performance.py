@@ -17,7 +17,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from components.checks import require_finite, require_in_range
-from components.trajectory.solver import TrajectoryResult, TrajectorySolver, margin_suffices
+from components.trajectory.solver import TrajectoryResult, TrajectorySolver
 from components.trajectory.vehicle import Mission, check_frame
 from mdo.flight import flight_data, flight_summary
 
@@ -115,7 +115,7 @@ def max_payload(vehicle, mission, plan, seed=0, check=True):
     except _NoTrajectory as error:
         return outcome(False, math.nan, f"the search for the largest payload stopped {error}",
                        low)
-    if not margin_suffices(margin(root)):  # the root lies within the tolerance below
+    if margin(root) < 0.0:  # the root lies within the tolerance below: stay on its safe side
         root = max(root - PAYLOAD_TOLERANCE, low)
     if not check:
         return outcome(True, root, "", root)
@@ -149,7 +149,7 @@ def _bracket(solve, trial):
         if not result.converged:
             trial = 0.5 * (low + trial)
             continue
-        if not margin_suffices(result.propellant_margin):
+        if result.propellant_margin < 0.0:
             return low, trial
         slope = (result.propellant_margin - margin_low) / (trial - low)
         low, margin_low = trial, result.propellant_margin

@@ -9,7 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from components.trajectory.solver import MARGIN_TOLERANCE, TrajectorySolver, margin_suffices
+from components.trajectory.sanity import FEASIBILITY_RTOL
+from components.trajectory.solver import TrajectorySolver
 from components.trajectory.component import trajectory_problem
 from mdo.cli import main
 from mdo.flight import fly
@@ -119,14 +120,16 @@ def _at_margin(vehicle, mission, plan, margin):
 
 def test_a_margin_zero_to_round_off_reaches_the_orbit_in_flight_and_study():
     # finding 4: the Electron-like optimum flown back had -8e-10 kg and "did NOT reach"
-    assert margin_suffices(-8e-10) and margin_suffices(0.0)
-    assert not margin_suffices(-2.0 * MARGIN_TOLERANCE)
+    # (the tolerance, FEASIBILITY_RTOL of the load, is that of a study's constraints)
     _, vehicle, mission, plan = load_vehicle(EXAMPLES / "two_stage.toml")
     plan = dataclasses.replace(plan, pitch_over=np.radians(0.65))
     vehicle = _at_margin(vehicle, mission, plan, -8e-10)
     result = fly(vehicle, mission, plan)
-    assert -MARGIN_TOLERANCE < result.propellant_margin < 0.0
+    assert -1e-6 < result.propellant_margin < 0.0
     assert result.reaches_orbit and result.reason == ""
     problem = trajectory_problem(vehicle, mission, plan)  # the study's verdict
     assert problem.get_val("feasible")[0] == 1.0
     assert problem.get_val("propellant_margin")[0] < 0.0
+    short = _at_margin(vehicle, mission, plan, -2.0 * FEASIBILITY_RTOL
+                       * vehicle.stages[-1].propellant_mass)
+    assert not fly(short, mission, plan).reaches_orbit

@@ -27,7 +27,8 @@ from components.trajectory.ascent import lift_off_thrust_to_weight
 from components.trajectory.frames import frame_of
 from components.trajectory.start import FlightStart  # noqa: F401 (solver's input, re-exported)
 from components.trajectory.free_flight_3d import plane_inclination
-from components.trajectory.vehicle import blend, blendable
+from components.trajectory.sanity import FEASIBILITY_RTOL, GROUND, unphysical
+from components.trajectory.vehicle import blend, blendable, nearest_turn
 
 # Searched when the flight plan leaves the pitch-over free: a grid even in its logarithm
 # (the best is near 0.1 deg for a heavy booster of lift-off thrust-to-weight 1.2, a few
@@ -56,17 +57,6 @@ SWARM_ATTEMPTS = 4  # seeds tried, from the solver's own, before a cold solve gi
 # continuation from the last solved vehicle: first step, smallest step (fractions of the
 # way), and the most steps tried
 CONTINUATION_FIRST_STEP, CONTINUATION_SMALLEST_STEP, CONTINUATION_STEPS = 0.5, 1.0 / 512, 60
-# A propellant margin this far below zero (kg) is zero to round-off: the vehicle reaches the
-# orbit. The one test of the verdict (`margin_suffices`): the study's `feasible` output, `mdo
-# fly` and the max-payload search all take it from here. A design whose reserve is
-# constrained to zero ends at -8e-10 kg, and re-flown it must not flip to "short of orbit".
-MARGIN_TOLERANCE = 1e-6
-
-
-def margin_suffices(margin):
-    """Whether a last-stage propellant margin (kg) reaches the orbit: margin >=
-    -MARGIN_TOLERANCE."""
-    return margin >= -MARGIN_TOLERANCE
 
 
 @dataclass
@@ -220,11 +210,20 @@ class TrajectorySolver:
                                     frame=frame.name)
         turn_end = frame.turn_end(ascent)
         problem, z, converged = self._free_flight(vehicle, plan, frame.start(ascent))
+        lowest = problem.lowest_altitude(z) if converged else np.inf
+        converged = converged and lowest >= GROUND
         result = self._result(vehicle, plan, problem, z, converged, turn_end)
+        if lowest < GROUND:
+            result.reason = (f"no admissible trajectory: the only extremal found passes "
+                             f"{-lowest / 1e3:.1f} km below the ground in free flight")
         if history:
             result.history = frame.history(ascent, problem, z if converged else None)
             result.max_dynamic_pressure = float(result.history["q"].max())
             result.max_axial_acceleration = float(result.history["axial_acceleration"].max())
+            failed = converged and unphysical(result.history, result.insertion_error)
+            if failed:  # reported as no trajectory: the optimiser gets the stand-in outputs
+                result.reaches_orbit = result.converged = False
+                result.reason = f"no physical trajectory: {failed}"
         return result
 
     def _free_flight(self, vehicle, plan, start):
@@ -243,11 +242,11 @@ class TrajectorySolver:
         if z is not None:
             return z
         z = self._warm_solve(problem, vehicle, plan)
-        if z is not None:
+        if z is not None and _admissible(problem, z):
             return problem, z, True
         if plan.coast:  # from the warm solution without coast, when the last had none
             z = self._warm_solve(direct, vehicle, plan)
-            if z is not None:
+            if z is not None and _admissible(direct, z):
                 if coasting.coast_pays(z):
                     with_coast, coast_converged = coasting.coast_from(z)
                     if coast_converged:
@@ -256,7 +255,7 @@ class TrajectorySolver:
                 return direct, z, True
         if self._anchor is not None:
             z = self._continue(vehicle, plan, problem)
-            if z is not None:
+            if z is not None and _admissible(problem, z):
                 self.continuations += 1
                 self._remember(problem, z, vehicle, plan)
                 return problem, z, True
@@ -274,7 +273,8 @@ class TrajectorySolver:
 
     def _started(self, direct, coasting, vehicle, plan):
         """(problem, z, True) solved from the FlightStart when this is the solver's first
-        solve and Newton converges from it, else None (the usual path decides)."""
+        solve and Newton converges from it to an admissible extremal, else None (the usual
+        path decides)."""
         start = self.start
         if start is None or self._warm or self._anchor is not None:
             return None
@@ -284,7 +284,7 @@ class TrajectorySolver:
         if (coast and not plan.coast) or z0.size != problem.size:
             return None
         z, _, converged = problem.refine(z0)
-        if not converged:
+        if not converged or not _admissible(problem, z):
             return None
         self._remember(problem, z, vehicle, plan)
         return problem, z, True
@@ -400,7 +400,8 @@ class TrajectorySolver:
     def _best_azimuth(self, vehicle, plan):
         """Launch azimuth (rad) that minimises the last burn, between the plane-matching
         one of the plan and the first guess, widened by AZIMUTH_MARGIN."""
-        ends = sorted((plan.launch_azimuth, self.frame.first_azimuth()))
+        first = self.frame.first_azimuth()
+        ends = sorted((nearest_turn(plan.launch_azimuth, first), first))
         found = minimize_scalar(lambda azimuth: self._last_burn(vehicle, plan,
                                                                 launch_azimuth=azimuth),
                                 bounds=(ends[0] - AZIMUTH_MARGIN, ends[1] + AZIMUTH_MARGIN),
@@ -420,7 +421,7 @@ class TrajectorySolver:
         reason = ""
         if not converged:
             reason = "no trajectory reaches the orbit (the shooting solve did not converge)"
-        elif not margin_suffices(margin):
+        elif margin < -FEASIBILITY_RTOL * last.propellant_mass:
             reason = (f"not enough propellant: the last burn needs {used:.1f} kg, "
                       f"{last.propellant_mass:.1f} kg are loaded")
         return TrajectoryResult(
@@ -439,10 +440,19 @@ class TrajectorySolver:
                                  else 0.5 * np.pi))
 
 
+def _admissible(problem, z):
+    """Whether the free flight of the unknowns z stays above the ground on every arc: an
+    extremal through the Earth is not a solution, however well it meets the conditions."""
+    return problem.lowest_altitude(z) >= GROUND
+
+
 def _blend_plan(a, b, s):
     """The flight plan a fraction s of the way from plan a to plan b."""
     def mix(x, y):
         return None if x is None or y is None else (1.0 - s) * x + s * y
     return replace(b, vertical_time=mix(a.vertical_time, b.vertical_time),
                    pitch_over=mix(a.pitch_over, b.pitch_over),
-                   launch_azimuth=mix(a.launch_azimuth, b.launch_azimuth))
+                   launch_azimuth=mix(None if a.launch_azimuth is None or b.launch_azimuth
+                                      is None else nearest_turn(a.launch_azimuth,
+                                                                b.launch_azimuth),
+                                      b.launch_azimuth))
