@@ -14,6 +14,7 @@ import json
 import tomllib
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from mdo.cli import main
@@ -90,3 +91,15 @@ def test_a_start_that_does_not_fit_the_file_is_a_value_error():
     data["trajectory"]["start"] = {"costates": [1.0, 2.0, 3.0], "burn": 300.0}
     with pytest.raises(ValueError, match="trajectory.start"):
         parse_start(data, plan)
+
+
+def test_a_launch_site_on_the_ground_to_round_off_is_not_below_it():
+    # |r| - Re of the 3D launch site is -9.3e-10 m at Tanegashima: the physical gate called
+    # every ascent of studies/boosted_core "below the ground, at t = 0.0 s"
+    from components.trajectory.sanity import unphysical
+    history = {name: np.array([0.0, 1.0]) for name in ("t", "v", "gamma", "mass", "q",
+                                                        "axial_acceleration")}
+    history.update(h=np.array([-9.3e-10, 0.66]), arc=np.array(["vertical rise"] * 2))
+    assert unphysical(history, (0.0, 0.0, 0.0)) == ""
+    history["h"][0] = -1e-3
+    assert "below the ground" in unphysical(history, (0.0, 0.0, 0.0))

@@ -12,6 +12,9 @@ import numpy as np
 from components.constants import STANDARD_GRAVITY
 
 GROUND = 0.0  # m: no arc of a solution may pass below this altitude
+# m: a history this little below GROUND is on it to round-off: |r| - Re of a 3D launch site
+# is -9.3e-10 m at Tanegashima, and the gate refused every ascent of studies/boosted_core
+GROUND_ROUNDOFF = 1e-6
 # A constraint is met within 1e-5 of max(1, |bound|): SLSQP holds constraints to its own
 # tolerance (1e-6 on scaled values), which the payload sweep showed to reach 2e-6 of the
 # bound at converged optima; 1e-6 called those "infeasible". The same rule says whether a
@@ -37,7 +40,7 @@ def unphysical(history, insertion_error):
         values = np.asarray(history[name], dtype=float)
         if not np.all(np.isfinite(values)):
             return f"{name} is not finite at t = {history['t'][~np.isfinite(values)][0]:.1f} s"
-    below = np.flatnonzero(history["h"] < GROUND)
+    below = np.flatnonzero(history["h"] < GROUND - GROUND_ROUNDOFF)
     if below.size:
         i = below[np.argmin(history["h"][below])]
         return (f"altitude {history['h'][i] / 1e3:.1f} km, below the ground, at t = "
