@@ -53,6 +53,7 @@ NEAR_PITCH_FACTOR, NEAR_AZIMUTH = 1.1, np.radians(0.2)
 # its first simplex steps (rad), and its tolerances on the angles (rad) and the last burn (s)
 JOINT_STEP = np.radians((0.02, 0.05))
 JOINT_TOLERANCE, JOINT_BURN_TOLERANCE, JOINT_EVALUATIONS = np.radians(1e-3), 1e-6, 120
+JOINT_PITCH_OVER = (0.5 * PITCH_OVER_RANGE[0], np.radians(45.0))  # rad, where it may go
 SWARM_ATTEMPTS = 4  # seeds tried, from the solver's own, before a cold solve gives up
 # continuation from the last solved vehicle: first step, smallest step (fractions of the
 # way), and the most steps tried
@@ -165,6 +166,8 @@ class TrajectorySolver:
         simplex = x0 + np.array([[0.0, 0.0], [JOINT_STEP[0], 0.0], [0.0, JOINT_STEP[1]]])
 
         def cost(x):
+            if not JOINT_PITCH_OVER[0] <= x[0] <= JOINT_PITCH_OVER[1]:
+                return 1e9  # the simplex left the pitch-overs a plan takes
             return self._last_burn(vehicle, plan, pitch_over=float(x[0]),
                                    launch_azimuth=float(x[1]))
 
@@ -172,7 +175,7 @@ class TrajectorySolver:
         found = minimize(cost, x0, method="Nelder-Mead",
                          options={"initial_simplex": simplex, "xatol": JOINT_TOLERANCE,
                                   "fatol": JOINT_BURN_TOLERANCE, "maxfev": JOINT_EVALUATIONS})
-        if not found.fun < start or not PITCH_OVER_RANGE[0] / 2 <= found.x[0] <= 0.5 * np.pi:
+        if not found.fun < start:
             return plan
         return replace(plan, pitch_over=float(found.x[0]), launch_azimuth=float(found.x[1]))
 
