@@ -1,7 +1,7 @@
 """Consistency of `--max-payload` with `mdo fly`, and round trips of study optima.
 
 For every vehicle file in `examples/`: the max payload P (`max_payload`, seed 0), the
-margin of the search at P, and cold flights (`fly`, a fresh solver, as `mdo fly` runs)
+margin of the search's own warm solve at P, and cold flights (`fly`, a fresh solver, as `mdo fly` runs)
 at P, 0.995 P and 1.02 P. Consistent: the cold flights at P and 0.995 P reach the orbit,
 the one at 1.02 P does not.
 
@@ -104,7 +104,7 @@ def main():
             failures += 1
             continue
         failures += not consistent
-        print(f"  {file:24} {found.payload_mass:11.3f} {_mark(found.trajectory)} "
+        print(f"  {file:24} {found.payload_mass:11.3f} {found.search_margin:+12.3f}   "
               f"{_mark(at)} {_mark(below)} {_mark(above)}  {'yes' if consistent else 'NO':>10}"
               f"  {seconds:6.1f}")
     print("\nstudy optima exported (mdo show --vehicle-toml) and flown back (mdo fly), "

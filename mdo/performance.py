@@ -43,6 +43,7 @@ class PayloadResult:
     trajectory: TrajectoryResult | None = None
     wall_time: float = 0.0  # s
     trajectory_payload: float = math.nan  # kg: the payload `trajectory` was flown with
+    search_margin: float = math.nan  # kg: the margin of the search's own (warm) solve there
 
 
 @dataclass
@@ -92,8 +93,10 @@ def max_payload(vehicle, mission, plan, seed=0, check=True):
         return solved[payload]
 
     def outcome(feasible, payload, reason, at, trajectory=None):
+        searched = solve(at)
         return PayloadResult(feasible, payload, reason, len(solved) + flights[0],
-                             trajectory or solve(at), time.perf_counter() - started, at)
+                             trajectory or searched, time.perf_counter() - started, at,
+                             searched.propellant_margin if searched.converged else math.nan)
 
     empty = solve(0.0)
     if not empty.reaches_orbit:

@@ -91,6 +91,7 @@ def test_falcon9_max_payload_is_what_mdo_fly_flies(falcon9):
     at = _cold(vehicle, mission, plan, payload)
     assert at.reaches_orbit, at.reason
     assert at.propellant_margin == pytest.approx(found.trajectory.propellant_margin, abs=1e-6)
+    assert at.propellant_margin == pytest.approx(found.search_margin, abs=2e-3)  # the warm one
     assert abs(at.propellant_margin) < 0.01
     assert _cold(vehicle, mission, plan, 0.995 * payload).propellant_margin > 1.0
     assert not _cold(vehicle, mission, plan, 1.02 * payload).reaches_orbit
