@@ -21,10 +21,11 @@ import time
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from scipy.optimize import minimize_scalar
+from scipy.optimize import minimize, minimize_scalar
 
 from components.trajectory.ascent import lift_off_thrust_to_weight
 from components.trajectory.frames import frame_of
+from components.trajectory.start import FlightStart  # noqa: F401 (solver's input, re-exported)
 from components.trajectory.free_flight_3d import plane_inclination
 from components.trajectory.sanity import FEASIBILITY_RTOL, GROUND, unphysical
 from components.trajectory.vehicle import blend, blendable, nearest_turn
@@ -48,6 +49,11 @@ AZIMUTH_TOLERANCE = np.radians(1e-3)
 # A solve of a vehicle near the last one (same free angles) first searches its free angles
 # within these of the last ones: a factor of the pitch-over, an angle of the azimuth.
 NEAR_PITCH_FACTOR, NEAR_AZIMUTH = 1.1, np.radians(0.2)
+# Both free: Nelder-Mead on (pitch-over, azimuth) from the angles searched one by one;
+# its first simplex steps (rad), and its tolerances on the angles (rad) and the last burn (s)
+JOINT_STEP = np.radians((0.02, 0.05))
+JOINT_TOLERANCE, JOINT_BURN_TOLERANCE, JOINT_EVALUATIONS = np.radians(1e-3), 1e-6, 120
+JOINT_PITCH_OVER = (0.5 * PITCH_OVER_RANGE[0], np.radians(45.0))  # rad, where it may go
 SWARM_ATTEMPTS = 4  # seeds tried, from the solver's own, before a cold solve gives up
 # continuation from the last solved vehicle: first step, smallest step (fractions of the
 # way), and the most steps tried
@@ -92,8 +98,9 @@ class TrajectorySolver:
     frame may not.
     """
 
-    def __init__(self, mission, plan, seed=0, compiled=True):
+    def __init__(self, mission, plan, seed=0, compiled=True, start=None):
         self.mission, self.plan, self.seed, self.compiled = mission, plan, seed, compiled
+        self.start = start  # FlightStart of the first solve, or None
         self.frame = frame_of(mission, plan)
         self._warm = {}  # unknown vector of the last full solve, per problem size
         self._jacobians = {}  # and the Jacobian of the conditions there
@@ -131,6 +138,8 @@ class TrajectorySolver:
         if free:
             plan = self._near_last_angles(vehicle, plan, free) or self._searched_angles(
                 vehicle, plan, free)
+            if len(free) == 2:
+                plan = self._joint_angles(vehicle, plan)
             self._last_angles = {key: getattr(plan, key) for key in free}
         return self._fly(vehicle, plan, history=True)
 
@@ -146,6 +155,29 @@ class TrajectorySolver:
         if "launch_azimuth" in free:
             plan = replace(plan, launch_azimuth=self._best_azimuth(vehicle, plan))
         return plan
+
+    def _joint_angles(self, vehicle, plan):
+        """The plan with the pitch-over and launch azimuth that minimise the last burn
+        together (Nelder-Mead from the plan's, which one search per angle found): the
+        two are coupled, and searched one after the other a cold solve and the warm
+        solves of a max-payload search ended 0.1 deg of azimuth apart on Falcon 9,
+        0.11 kg of margin."""
+        x0 = np.array([plan.pitch_over, plan.launch_azimuth])
+        simplex = x0 + np.array([[0.0, 0.0], [JOINT_STEP[0], 0.0], [0.0, JOINT_STEP[1]]])
+
+        def cost(x):
+            if not JOINT_PITCH_OVER[0] <= x[0] <= JOINT_PITCH_OVER[1]:
+                return 1e9  # the simplex left the pitch-overs a plan takes
+            return self._last_burn(vehicle, plan, pitch_over=float(x[0]),
+                                   launch_azimuth=float(x[1]))
+
+        start = cost(x0)
+        found = minimize(cost, x0, method="Nelder-Mead",
+                         options={"initial_simplex": simplex, "xatol": JOINT_TOLERANCE,
+                                  "fatol": JOINT_BURN_TOLERANCE, "maxfev": JOINT_EVALUATIONS})
+        if not found.fun < start:
+            return plan
+        return replace(plan, pitch_over=float(found.x[0]), launch_azimuth=float(found.x[1]))
 
     def _near_last_angles(self, vehicle, plan, free):
         """The plan with its free angles chosen by Brent searches in narrow brackets
@@ -209,6 +241,9 @@ class TrajectorySolver:
         direct = self.frame.problem(vehicle, start, stage, False, self.compiled)
         coasting = self.frame.problem(vehicle, start, stage, True, self.compiled)
         problem = coasting if plan.coast else direct
+        z = self._started(direct, coasting, vehicle, plan)
+        if z is not None:
+            return z
         z = self._warm_solve(problem, vehicle, plan)
         if z is not None and _admissible(problem, z):
             return problem, z, True
@@ -238,6 +273,24 @@ class TrajectorySolver:
                 coasting.integrations += direct.integrations
                 return coasting, with_coast, True
         return direct, z, converged
+
+    def _started(self, direct, coasting, vehicle, plan):
+        """(problem, z, True) solved from the FlightStart when this is the solver's first
+        solve and Newton converges from it to an admissible extremal, else None (the usual
+        path decides)."""
+        start = self.start
+        if start is None or self._warm or self._anchor is not None:
+            return None
+        coast = start.coast_duration is not None
+        problem = coasting if coast else direct
+        z0 = start.unknowns()
+        if (coast and not plan.coast) or z0.size != problem.size:
+            return None
+        z, _, converged = problem.refine(z0)
+        if not converged or not _admissible(problem, z):
+            return None
+        self._remember(problem, z, vehicle, plan)
+        return problem, z, True
 
     def _warm_solve(self, problem, vehicle, plan):
         """z of `problem` from the last solution of its size (chord iterations with the
