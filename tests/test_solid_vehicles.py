@@ -164,23 +164,26 @@ def test_the_report_of_a_solid_study_describes_its_motors(tmp_path):
     assert "n2o4_udmh, 1 engine(s), pressure_fed" in text
 
 
-def test_a_cold_solve_finds_the_best_of_several_coast_extremals():
+def test_of_several_coast_extremals_the_solve_keeps_the_admissible_one():
     # Vega's own loads (88 t, 24 t, 10.5 t, 550 kg) with 2342 kg: the AVUM's 2.45 kN last
     # burn has two coast extremals, about 530 s of coast and a 720 s burn, or 3370 s and a
-    # 635 s burn. The coast scan must keep the shorter burn on a cold solve, the one a warm
-    # path from a lighter payload (1500 kg) follows; the first extremal alone would leave
-    # this vehicle short of orbit.
-    def last_burn(payloads):
+    # 635 s burn. The second, once kept as the better, coasts 1 011 km below the ground
+    # (through perigee inside the Earth, at 52 MPa of "dynamic pressure"): it is not a
+    # solution. A cold solve and a warm path from a lighter payload (1500 kg) both keep
+    # the first, which leaves this vehicle 6.8 kg short of the orbit, and say so.
+    def solved(payloads):
         problem = build_problem(replace(load_study(VEGA), recording=None))
         for i, load in enumerate((88.0e3, 24.0e3, 10.5e3, 550.0)):
             problem.set_val(f"stage{i + 1}_propellant_mass", load)
         for payload in payloads:
             problem.set_val("payload_mass", payload)
             problem.run_model()
-        result = problem.model.vehicle.trajectory.result
-        assert result.reaches_orbit
-        return result.last_burn_duration, result.coast_duration
+        return problem.model.vehicle.trajectory.result
 
-    cold, warm = last_burn([2342.0]), last_burn([1500.0, 2342.0])
-    assert cold == pytest.approx(warm, rel=1e-6)
-    assert cold[0] < 650.0 and cold[1] > 3000.0
+    cold, warm = solved([2342.0]), solved([1500.0, 2342.0])
+    for result in (cold, warm):
+        assert result.converged and not result.reaches_orbit
+        assert result.reason.startswith("not enough propellant")
+        assert np.min(result.history["h"]) >= 0.0
+        assert 500.0 < result.coast_duration < 600.0 and result.last_burn_duration > 700.0
+    assert cold.last_burn_duration == pytest.approx(warm.last_burn_duration, rel=1e-6)

@@ -275,8 +275,9 @@ class ShootingProblem:
         next. Wherever the transversality residual turns from negative to positive the
         last burn has a local minimum in the coast: the full solve starts from that
         bracket, interpolated. A low-thrust last stage can have several (a short coast
-        and a long burn, or a coast to near apogee and a short burn), so the scan goes on
-        to MAX_COAST and keeps the shortest last burn. Returns (z, converged); converged
+        and a long burn, or a long coast and a short burn), so the scan goes on to
+        MAX_COAST and keeps the shortest last burn that stays above the ground (a long
+        coast may pass its perigee inside the Earth). Returns (z, converged); converged
         is False when no coast up to MAX_COAST satisfies the conditions (no coast is then
         optimal).
         """
