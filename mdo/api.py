@@ -11,6 +11,7 @@ so that a sweep worker or a Python caller who never draws does not pay for it.
 import importlib
 
 from components.atmosphere import atmosphere
+from components.checks import MAX_SEED
 from components.propellants import PROPELLANTS
 from components.propulsion import CYCLE_ISP_FACTOR, engine_performance
 from components.trajectory.component import TrajectoryComp, trajectory_problem
@@ -55,7 +56,7 @@ __all__ = [
     "HDF5Recorder", "HDF5CaseReader", "HDF5Case", "case_reader", "select_case",
     "case_listing", "case_summary", "mass_breakdown",
     # inspection: cases side by side, a file as a table, the report of a file
-    "compare_cases", "DIFFERENCE_RTOL", "ascent_overlay", "case_table", "case_dataframe",
+    "compare_cases", "DIFFERENCE_RTOL", "MAX_SEED", "ascent_overlay", "case_table", "case_dataframe",
     "write_csv", "write_json", "study_design_report", "point_design_report", "html_report",
     # sweeps
     "run_sweep", "SweepResult", "read_description", "summary_table", "is_sweep",

@@ -18,6 +18,7 @@ from components.solids.equipment import SolidStageEquipmentComp
 from components.solids.mass import CASE_MATERIALS, TVC_ACTUATION
 from components.solids.profile import NEUTRAL, thrust_profile
 from components.solids.propellant import KEY as SOLID_PROPELLANT
+from components.trajectory.vehicle import MAX_BOOSTERS
 
 # Inputs of a solid motor as its group promotes them: units and default value.
 SOLID_INPUTS = {"propellant_mass": ("kg", 2.0e4), "diameter": ("m", 2.0),
@@ -59,9 +60,10 @@ class BoosterSpec(SolidStageSpec):
 
     def __post_init__(self):
         super().__post_init__()
-        if isinstance(self.count, bool) or not isinstance(self.count, int) or self.count < 1:
+        if isinstance(self.count, bool) or not isinstance(self.count, int) \
+                or not 1 <= self.count <= MAX_BOOSTERS:
             raise ValueError(f"{self.where}.count = {self.count!r} must be a whole number "
-                             ">= 1")
+                             f"from 1 to {MAX_BOOSTERS}")
         require_at_least(f"{self.where}.ignition_time", self.ignition_time, 0.0, "s")
 
     def describe(self):

@@ -15,6 +15,10 @@ from components.mass_budget import (FEED_LINE_LOSS, INJECTOR_DROP_FRACTION, STRU
 from components.propellants import PROPELLANTS
 from components.propulsion import CYCLE_ISP_FACTOR, PropulsionComp
 
+# Engines of one stage, at most: more than any stage has flown (N1 block A 30, Super
+# Heavy 33); the number a study file or StageSpec takes.
+MAX_ENGINES = 50
+
 # Inputs of each stage as StageGroup promotes them: units and default value.
 STAGE_INPUTS = {"propellant_mass": ("kg", 1.0e4), "diameter": ("m", 1.5),
                 "chamber_pressure": ("Pa", 7.0e6), "mixture_ratio": (None, 2.3),
@@ -39,8 +43,10 @@ class StageSpec:
                 f"{self.tvc_actuation} TVC, {self.structure}")
 
     def __post_init__(self):
-        if not isinstance(self.num_engines, int) or self.num_engines < 1:
-            raise ValueError(f"num_engines = {self.num_engines!r} must be an integer >= 1")
+        if isinstance(self.num_engines, bool) or not isinstance(self.num_engines, int) \
+                or not 1 <= self.num_engines <= MAX_ENGINES:
+            raise ValueError(f"num_engines = {self.num_engines!r} must be a whole number from "
+                             f"1 to {MAX_ENGINES}")
         for key, allowed in (("propellant", PROPELLANTS), ("cycle", CYCLE_ISP_FACTOR),
                              ("tvc_actuation", TVC_MASS_RELATIONS),
                              ("structure", STRUCTURE_FACTORS)):

@@ -22,14 +22,16 @@ from components.propulsion import STANDARD_GRAVITY, engine_performance
 from components.solids.profile import NEUTRAL
 from components.solids.propellant import KEY as SOLID_PROPELLANT
 from components.trajectory.frames import SphericalFrame
-from components.trajectory.vehicle import FRAMES, FlightPlan, Mission, check_frame
+from components.trajectory.vehicle import (FRAMES, MAX_BOOSTERS, FlightPlan, Mission,
+                                           check_frame)
 from mdo.checked_optimum import multistart, optimise, set_design
+from mdo import file_values
 from mdo.file_values import flag
 from mdo.launch_vehicle import DEFAULT_SIZING, SIZINGS, LaunchVehicle
-from mdo.mission_table import MISSION_KEYS, mission_from_table
+from mdo.mission_table import MISSION_KEYS, mission_from_table, payload_mass
 from mdo.progress import DriverProgress
 from mdo.solid_stage import SOLID_INPUTS, BoosterSpec, SolidStageSpec
-from mdo.stage import STAGE_INPUTS, StageSpec
+from mdo.stage import MAX_ENGINES, STAGE_INPUTS, StageSpec
 from mdo.recording import HDF5Recorder
 
 DESIGN_QUANTITIES = ("propellant_mass", "chamber_pressure", "expansion_ratio",
@@ -44,6 +46,25 @@ CONSTRAINTS = {
     "nozzle_fit": ("stage{i}.nozzle_fit", 1.0),
     "separation_margin": ("separation_margin", 1.0),
     "fineness_ratio": ("aero.fineness_ratio", 1.0),
+}
+# constraint key -> (low, high, low excluded, unit): where its bounds may lie, in the
+# file's units. Each is a physical range, so a bound can neither stand for "no bound"
+# (OpenMDAO takes 1e30 as infinite) nor ask what no vehicle can do.
+CONSTRAINT_RANGES = {
+    # lift-off thrust / weight: above 0; 10 is beyond any launcher (solid missiles ~3-5)
+    "lift_off_thrust_to_weight": (0.0, 10.0, True, ""),
+    # Pa: above 0; real ascents peak at 30-80 kPa, 1 MPa is beyond any launcher
+    "max_dynamic_pressure": (0.0, 1.0e6, True, "Pa"),
+    # g: above 0; payloads take 4-10 g, 50 g is beyond any launcher
+    "max_axial_acceleration": (0.0, 50.0, True, "g"),
+    # (margin / load) at insertion: a fraction of the load, within -1 and 1
+    "propellant_reserve": (-1.0, 1.0, False, ""),
+    # nozzle exits' equivalent diameter / stage diameter
+    "nozzle_fit": (0.0, 10.0, True, ""),
+    # nozzle exit pressure / the separation pressure at sea level
+    "separation_margin": (0.0, 100.0, True, ""),
+    # length / diameter
+    "fineness_ratio": (0.0, 100.0, True, ""),
 }
 _TOP = {"name", "mission", "vehicle", "trajectory", "stage", "booster", "constraints",
         "driver", "recording"}
@@ -107,21 +128,10 @@ class Study:
 
 
 def _table(data, key, allowed):
-    table = data.get(key, {})
-    if not isinstance(table, dict):
-        raise ValueError(f"{key} must be a table")
-    for name in table:
-        if name not in allowed:
-            raise ValueError(f"unknown key {key}.{name}; allowed: " + ", ".join(sorted(allowed)))
-    return table
+    return file_values.table(key, data.get(key, {}), allowed)
 
 
-def _number(where, value, low=-np.inf, high=np.inf):
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f"{where} = {value!r} must be a number")
-    if not low <= value <= high or not np.isfinite(value):
-        raise ValueError(f"{where} = {value!r} is outside the allowed range [{low:g}, {high:g}]")
-    return float(value)
+_number = file_values.number
 
 
 def _quantity(where, value, low, high):
@@ -148,27 +158,18 @@ _RANGES = {"propellant_mass": (1.0, 1e8), "chamber_pressure": (0.5e6, 30e6),
            "burn_time": (1.0, 1000.0)}
 
 
-MAX_PAYLOAD = 1.0e6  # kg: ten times any payload ever launched (Saturn V: 140 t to LEO)
-
-
-def _choice(where, value, allowed):
-    if value not in allowed:
-        raise ValueError(f"{where} = {value!r} is not known; allowed: " + ", ".join(allowed))
-    return value
+_choice = file_values.choice
 
 
 def _required(table, where, keys):
-    for key in keys:
-        if key not in table:
-            raise ValueError(f"missing key {where}.{key}")
+    file_values.table(where, table, table, keys)
 
 
 def _mission(data):
     """(Mission, payload mass) of the [mission] table."""
     table = _table(data, "mission", _MISSION)
     _required(table, "mission", ("payload_mass", "orbit_altitude"))
-    return (mission_from_table(table),
-            _number("mission.payload_mass", table["payload_mass"], 0.0, MAX_PAYLOAD))
+    return mission_from_table(table), payload_mass(table)
 
 
 def _vehicle(data):
@@ -176,7 +177,8 @@ def _vehicle(data):
     table = _table(data, "vehicle", _VEHICLE)
     return {"sizing": _choice("vehicle.sizing", table.get("sizing", DEFAULT_SIZING), SIZINGS),
             "reserve": _number("vehicle.reserve", table.get("reserve", 0.02), 0.0, 0.5),
-            "nose_shape": table.get("nose_shape", "ogive"),
+            "nose_shape": file_values.string("vehicle.nose_shape",
+                                             table.get("nose_shape", "ogive")),
             "nose_fineness": _number("vehicle.nose_fineness", table.get("nose_fineness", 2.0),
                                      0.5, 10.0),
             "fairing_length": _number("vehicle.fairing_length",
@@ -186,11 +188,8 @@ def _vehicle(data):
 
 def _check_fairing_stages(value, num_stages):
     """The stages that carry the fairing: a whole number from 1 to the stage below the top."""
-    if (isinstance(value, bool) or not isinstance(value, int)
-            or not 1 <= value < num_stages):
-        raise ValueError(f"vehicle.fairing_stages = {value!r} must be a whole number from 1 to "
-                         f"{num_stages - 1}: the fairing is dropped with a stage below the "
-                         "top one")
+    return file_values.whole("vehicle.fairing_stages", value, 1, num_stages - 1,
+                             "the fairing is dropped with a stage below the top one")
 
 
 def _trajectory(data, mission):
@@ -216,9 +215,7 @@ def _trajectory(data, mission):
 
 
 def _keys(table, where, allowed):
-    for key in table:
-        if key not in allowed:
-            raise ValueError(f"unknown key {where}.{key}; allowed: " + ", ".join(sorted(allowed)))
+    file_values.table(where, table, allowed)
 
 
 def _solid(table, where, spec_class, **fixed):
@@ -227,8 +224,8 @@ def _solid(table, where, spec_class, **fixed):
     profile = table.get("profile")
     spec = spec_class(table.get("case", "composite"),
                       table.get("tvc_actuation", "electromechanical"),
-                      tuple(map(tuple, profile)) if isinstance(profile, list) else
-                      (NEUTRAL if profile is None else profile), where, **fixed)
+                      NEUTRAL if profile is None else
+                      file_values.profile(f"{where}.profile", profile), where, **fixed)
     quantities = {}
     for key in SOLID_QUANTITIES:
         _required(table, where, (key,))
@@ -238,9 +235,7 @@ def _solid(table, where, spec_class, **fixed):
 
 def _boosters(data):
     """(BoosterSpec tuple, per-group quantities) of the [[booster]] tables."""
-    tables = data.get("booster", [])
-    if not isinstance(tables, list):
-        raise ValueError("booster must be an array of tables ([[booster]])")
+    tables = file_values.tables("booster", data.get("booster", []))
     parsed = []
     for j, table in enumerate(tables):
         where = f"booster[{j + 1}]"
@@ -248,8 +243,8 @@ def _boosters(data):
         _required(table, where, ("count",))
         ignition = _number(f"{where}.ignition_time", table.get("ignition_time", 0.0), 0.0,
                            600.0)
-        parsed.append(_solid(table, where, BoosterSpec, count=table["count"],
-                             ignition_time=ignition))
+        count = file_values.whole(f"{where}.count", table["count"], 1, MAX_BOOSTERS)
+        parsed.append(_solid(table, where, BoosterSpec, count=count, ignition_time=ignition))
     return tuple(spec for spec, _ in parsed), [quantities for _, quantities in parsed]
 
 
@@ -260,10 +255,10 @@ def _stage(table, where, last_sized):
     if table.get("propellant") == SOLID_PROPELLANT:
         _keys(table, where, _SOLID_STAGE)
         return _solid(table, where, SolidStageSpec)
-    for key in table:
-        if key not in _STAGE:
-            raise ValueError(f"unknown key {where}.{key}; allowed: " + ", ".join(sorted(_STAGE)))
-    spec = StageSpec(table.get("propellant", "lox_rp1"), table.get("num_engines", 1),
+    _keys(table, where, _STAGE)
+    num_engines = file_values.whole(f"{where}.num_engines", table.get("num_engines", 1), 1,
+                                    MAX_ENGINES)
+    spec = StageSpec(table.get("propellant", "lox_rp1"), num_engines,
                      table.get("cycle", "gas_generator"), table.get("tvc_actuation", "hydraulic"),
                      table.get("structure", "aluminium"),
                      lower_stage=where == "stage[1]")  # the first stage carries the stack
@@ -284,8 +279,8 @@ def _stage(table, where, last_sized):
 
 def _stages(data, sizing):
     """(StageSpec tuple, per-stage quantities) of the [[stage]] tables."""
-    tables = data["stage"]
-    if not isinstance(tables, list) or len(tables) < 2:
+    tables = file_values.tables("stage", data["stage"])
+    if len(tables) < 2:
         raise ValueError("a study needs two or more [[stage]] tables")
     parsed = [_stage(table, f"stage[{i + 1}]", i == len(tables) - 1 and sizing == "sized")
               for i, table in enumerate(tables)]
@@ -317,32 +312,43 @@ def _constraints(data, sizing):
     constraints = {}
     for key, bounds in _table(data, "constraints", set(CONSTRAINTS)).items():
         if not isinstance(bounds, dict) or not bounds or set(bounds) - {"lower", "upper"}:
-            raise ValueError(f"constraints.{key} must be a table with lower and/or upper")
-        constraints[key] = {k: _number(f"constraints.{key}.{k}", v) for k, v in bounds.items()}
+            raise ValueError(f"constraints.{key} = {file_values.text(bounds)} must be a table "
+                             "with lower and/or upper")
+        low, high, above, unit = CONSTRAINT_RANGES[key]
+        constraints[key] = {k: _number(f"constraints.{key}.{k}", v, low, high, unit, above)
+                            for k, v in bounds.items()}
+        if constraints[key].get("lower", -np.inf) >= constraints[key].get("upper", np.inf):
+            raise ValueError(f"constraints.{key}: lower = {constraints[key]['lower']:g} must "
+                             f"be below upper = {constraints[key]['upper']:g}")
     if "propellant_reserve" in constraints and sizing == "sized":
         raise ValueError("constraints.propellant_reserve applies to vehicle.sizing = 'given'; "
                          "a sized last stage carries vehicle.reserve")
     return constraints
 
 
-_DRIVER_RANGES = {"maxiter": (1, 10000), "tol": (1e-14, 1.0), "seed": (0, 2**31),
-                  "pop_size": (4, 10000), "max_gen": (1, 10000), "starts": (1, 1000)}
+# whole-number driver settings and their ranges (the seed's is components.checks.MAX_SEED)
+_DRIVER_COUNTS = {"maxiter": (1, 10000), "pop_size": (4, 10000), "max_gen": (1, 10000),
+                  "starts": (1, 1000)}
 
 
 def _driver_settings(data):
     """The [driver] table, checked."""
     driver = dict(_table(data, "driver", _DRIVER))
     _choice("driver.name", driver.get("name", "SLSQP"), DRIVERS)
-    for key, (low, high) in _DRIVER_RANGES.items():
+    for key, (low, high) in _DRIVER_COUNTS.items():
         if key in driver:
-            driver[key] = _number(f"driver.{key}", driver[key], low, high)
+            driver[key] = file_values.whole(f"driver.{key}", driver[key], low, high)
+    if "tol" in driver:
+        driver["tol"] = _number("driver.tol", driver["tol"], 1e-14, 1.0)
+    if "seed" in driver:
+        driver["seed"] = file_values.seed("driver.seed", driver["seed"])
     return driver
 
 
 def _recording(data):
     recording = _table(data, "recording", _RECORDING).get("file")
-    if recording is not None and not isinstance(recording, str):
-        raise ValueError(f"recording.file = {recording!r} must be a path")
+    if recording is not None:
+        file_values.string("recording.file", recording, "a path")
     return recording
 
 
@@ -352,15 +358,12 @@ def _sections(text, name):
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise ValueError(f"study file {name} is not valid TOML: {error}") from None
-    for key in data:
-        if key not in _TOP:
-            raise ValueError(f"unknown key {key}; allowed: " + ", ".join(sorted(_TOP)))
+    file_values.table("", data, _TOP)
     if "mission" not in data:
         raise ValueError("missing [mission]")
     if "stage" not in data:
         raise ValueError("missing [[stage]]")
-    if not isinstance(data.get("name", name), str):
-        raise ValueError(f"name = {data['name']!r} must be a string")
+    file_values.string("name", data.get("name", name))
     return data
 
 

@@ -12,10 +12,11 @@ import tomllib
 import numpy as np
 
 from components.constants import SEA_LEVEL_PRESSURE
-from components.trajectory.vehicle import (BOOSTER_FIELDS, Booster, FlightPlan, Stage,
-                                           Vehicle, check_frame)
+from components.trajectory.vehicle import (BOOSTER_FIELDS, FRAMES, MAX_BOOSTERS, Booster,
+                                           FlightPlan, Stage, Vehicle, check_frame)
+from mdo import file_values
 from mdo.file_values import flag, number
-from mdo.mission_table import MISSION_KEYS, mission_from_table
+from mdo.mission_table import MISSION_KEYS, mission_from_table, payload_mass
 from mdo.toml_writer import to_toml
 
 _SECTIONS = {
@@ -30,33 +31,38 @@ _SECTIONS = {
 }
 _TOP = {"name", "mission", "trajectory", "aerodynamics", "stage", "booster"}
 _STAGE_NUMBERS = ("propellant_mass", "inert_mass", "thrust_vac", "isp_vac", "exit_area")
+# The physical range (low, high, unit) of each number of a stage or booster table; the
+# same for both where they share a key. Masses up to 1e8 kg and diameters from 0.1 to
+# 20 m as in study files (mdo.study); thrust up to 1e9 N (all engines of a stage; Saturn
+# V's S-IC: 38 MN); nozzle exits up to 1000 m^2 (twenty times the S-IC's five F-1s).
+_RANGES = {"propellant_mass": (1.0, 1e8, "kg"), "inert_mass": (1.0, 1e8, "kg"),
+           "thrust_vac": (100.0, 1e9, "N"), "isp_vac": (50.0, 1000.0, "s"),
+           "exit_area": (0.0, 1000.0, "m^2"), "ignition_time": (0.0, 600.0, "s"),
+           "fairing_mass": (0.0, 1e6, "kg"), "diameter": (0.1, 20.0, "m"),
+           "reference_area": (1e-3, 1000.0, "m^2"), "cd": (0.0, 10.0, ""),
+           "mach": (0.0, 50.0, ""), "vertical_time": (0.5, 120.0, "s"),
+           "pitch_over": (0.0, 45.0, "deg"), "launch_azimuth": (0.0, 360.0, "deg")}
+
+
+def _value(where, key, value):
+    """The number `value` of key `key` at `where`, in its range of _RANGES."""
+    return number(f"{where}.{key}", value, *_RANGES[key])
 
 
 def _check_keys(where, table, allowed):
-    if not isinstance(table, dict):
-        raise ValueError(f"{where} must be a table")
-    for key in table:
-        if key not in allowed:
-            raise ValueError(f"unknown key {where}.{key}; allowed: {', '.join(allowed)}")
-    for key, required in allowed.items():
-        if required and key not in table:
-            raise ValueError(f"missing key {where}.{key}")
+    file_values.table(where, table, allowed, [key for key, required in allowed.items()
+                                              if required])
 
 
 def _check_top(data):
     """The top-level keys: known ones only, and the sections every vehicle needs."""
-    for key in data:
-        if key not in _TOP:
-            raise ValueError(f"unknown key {key}; allowed: {', '.join(sorted(_TOP))}")
+    file_values.table("", data, _TOP)
     for section in ("mission", "aerodynamics"):
         if section not in data:
             raise ValueError(f"missing section [{section}]")
     if "stage" not in data:
         raise ValueError("missing [[stage]] tables")
-    name = data.get("name", "vehicle")
-    if not isinstance(name, str):
-        raise ValueError(f"name = {name!r} must be a string")
-    return name
+    return file_values.string("name", data.get("name", "vehicle"))
 
 
 def _mission(table):
@@ -64,16 +70,21 @@ def _mission(table):
     return mission_from_table(table)
 
 
-def _flight_plan(table):
+def _flight_plan(table, num_stages):
+    """The FlightPlan of the [trajectory] table of a vehicle of num_stages stages: the
+    gravity turn flies 1 to num_stages - 1 of them (the last flies the free flight)."""
     _check_keys("trajectory", table, _SECTIONS["trajectory"])
     angles = {key: None if table.get(key) is None
-              else np.radians(number(f"trajectory.{key}", table[key]))
+              else np.radians(_value("trajectory", key, table[key]))
               for key in ("pitch_over", "launch_azimuth")}
     return FlightPlan(
-        number("trajectory.vertical_time", table.get("vertical_time", 10.0)),
+        _value("trajectory", "vertical_time", table.get("vertical_time", 10.0)),
         angles["pitch_over"], flag("trajectory.coast", table.get("coast", FlightPlan.coast)),
-        int(number("trajectory.gravity_turn_stages", table.get("gravity_turn_stages", 1))),
-        table.get("frame", FlightPlan.frame), angles["launch_azimuth"])
+        file_values.whole("trajectory.gravity_turn_stages",
+                          table.get("gravity_turn_stages", 1), 1, max(num_stages - 1, 1),
+                          "the gravity turn ends with a stage below the top one"),
+        file_values.choice("trajectory.frame", table.get("frame", FlightPlan.frame), FRAMES),
+        angles["launch_azimuth"])
 
 
 def _aerodynamics(table):
@@ -81,38 +92,46 @@ def _aerodynamics(table):
     _check_keys("aerodynamics", table, _SECTIONS["aerodynamics"])
     if ("reference_area" in table) == ("diameter" in table):
         raise ValueError("aerodynamics needs exactly one of reference_area or diameter")
-    area = (number("aerodynamics.reference_area", table["reference_area"])
+    area = (_value("aerodynamics", "reference_area", table["reference_area"])
             if "reference_area" in table
-            else np.pi / 4.0 * number("aerodynamics.diameter", table["diameter"]) ** 2)
+            else np.pi / 4.0 * _value("aerodynamics", "diameter", table["diameter"]) ** 2)
     cd = table["cd"]
     if not isinstance(cd, list):
-        return area, np.array([number("aerodynamics.cd", cd)]), np.array([0.0])
+        if "mach" in table:
+            raise ValueError("aerodynamics.cd is one number: aerodynamics.mach must be "
+                             "left out (a list of cd takes one)")
+        return area, np.array([_value("aerodynamics", "cd", cd)]), np.array([0.0])
     if not isinstance(table.get("mach"), list):
         raise ValueError("aerodynamics.cd is a list: aerodynamics.mach must list the "
                          "Mach numbers")
-    return (area, np.array([number("aerodynamics.cd", c) for c in cd]),
-            np.array([number("aerodynamics.mach", m) for m in table["mach"]]))
+    cd = file_values.numbers_list("aerodynamics.cd", cd, *_RANGES["cd"])
+    mach = file_values.numbers_list("aerodynamics.mach", table["mach"], *_RANGES["mach"])
+    if len(cd) != len(mach):
+        raise ValueError(f"aerodynamics.cd has {len(cd)} values and aerodynamics.mach "
+                         f"{len(mach)}: they must match")
+    return area, np.array(cd), np.array(mach)
 
 
 def _stages(tables):
     """(stages, fairing mass, stages carrying the fairing) of the [[stage]] tables: the
     fairing_mass key sits in the table of the stage it is dropped with (the first when
     no table has it), which may not be the top stage."""
-    if not isinstance(tables, list):
-        raise ValueError("stage must be an array of tables ([[stage]])")
+    file_values.tables("stage", tables)
+    if len(tables) < 2:
+        raise ValueError(f"a vehicle needs two or more [[stage]] tables, not {len(tables)}")
     stages = []
     for i, table in enumerate(tables):
         where = f"stage[{i + 1}]"
         _check_keys(where, table, _SECTIONS["stage"])
-        stages.append(Stage(*(number(f"{where}.{key}", table.get(key, 0.0))
+        stages.append(Stage(*(_value(where, key, table.get(key, 0.0))
                               for key in _STAGE_NUMBERS), name=f"stage {i + 1}"))
     carriers = [i for i, table in enumerate(tables) if "fairing_mass" in table]
     if len(carriers) > 1 or (carriers and carriers[0] == len(tables) - 1):
         raise ValueError(f"stage[{carriers[-1] + 1}].fairing_mass: one stage below the top "
                          "one carries fairing_mass, the stage the fairing is dropped with")
     carrier = carriers[0] if carriers else 0
-    fairing = (number(f"stage[{carrier + 1}].fairing_mass",
-                      tables[carrier].get("fairing_mass", 0.0)) if tables else 0.0)
+    fairing = _value(f"stage[{carrier + 1}]", "fairing_mass",
+                     tables[carrier].get("fairing_mass", 0.0))
     if stages and stages[0].thrust_vac <= SEA_LEVEL_PRESSURE * stages[0].exit_area:
         raise ValueError(f"stage[1].exit_area = {stages[0].exit_area:g} m^2 leaves no thrust "
                          f"at sea level: it must be below thrust_vac / {SEA_LEVEL_PRESSURE:g} Pa"
@@ -122,22 +141,17 @@ def _stages(tables):
 
 def _boosters(tables):
     """The Booster groups of the [[booster]] tables (none without them)."""
-    if not isinstance(tables, list):
-        raise ValueError("booster must be an array of tables ([[booster]])")
+    file_values.tables("booster", tables)
     boosters = []
     for i, table in enumerate(tables):
         where = f"booster[{i + 1}]"
         _check_keys(where, table, _SECTIONS["booster"])
         profile = table.get("profile")
         if profile is not None:
-            if not isinstance(profile, list) or not all(
-                    isinstance(node, list) and len(node) == 2 for node in profile):
-                raise ValueError(f"{where}.profile = {profile!r} must be a list of "
-                                 "[time fraction, thrust fraction] pairs")
-            profile = [[number(f"{where}.profile", value) for value in node]
-                       for node in profile]
-        boosters.append(Booster(table["count"],
-                                *(number(f"{where}.{key}", table.get(key, 0.0))
+            profile = file_values.profile(f"{where}.profile", profile)
+        boosters.append(Booster(file_values.whole(f"{where}.count", table["count"], 1,
+                                                  MAX_BOOSTERS),
+                                *(_value(where, key, table.get(key, 0.0))
                                   for key in BOOSTER_FIELDS), profile, name=where))
     return tuple(boosters)
 
@@ -146,11 +160,12 @@ def parse_vehicle(data):
     """(name, Vehicle, Mission, FlightPlan) from the parsed TOML of a vehicle file."""
     name = _check_top(data)
     mission = _mission(data["mission"])
-    plan = _flight_plan(data.get("trajectory", {}))
+    stage_tables = file_values.tables("stage", data["stage"])
+    plan = _flight_plan(data.get("trajectory", {}), len(stage_tables))
     check_frame(mission, plan)
     area, cd, mach = _aerodynamics(data["aerodynamics"])
-    stages, fairing, fairing_stages = _stages(data["stage"])
-    payload = number("mission.payload_mass", data["mission"]["payload_mass"])
+    stages, fairing, fairing_stages = _stages(stage_tables)
+    payload = payload_mass(data["mission"])
     boosters = _boosters(data.get("booster", []))
     return (name, Vehicle(stages, payload, area, cd, mach, fairing, boosters, fairing_stages),
             mission, plan)

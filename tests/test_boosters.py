@@ -278,17 +278,17 @@ def _booster_table(**change):
 
 
 @pytest.mark.parametrize("change, key", [
-    ({"count": 0}, "booster[1] count"),
-    ({"count": 1.5}, "booster[1] count"),
-    ({"count": "two"}, "booster[1] count"),
+    ({"count": 0}, "booster[1].count = 0 must be a whole number from 1 to 12"),
+    ({"count": 1.5}, "booster[1].count = 1.5"),
+    ({"count": "two"}, "booster[1].count = 'two'"),
     ({"profile": [[0.0, 1.0], [1.0, 1.2]]}, "booster[1] profile integrates to 1.1"),
     ({"profile": [[0.0, 1.0], [0.5, 1.0]]}, "booster[1] profile time fractions"),
-    ({"profile": [[0.0, 1.0]]}, "booster[1] profile"),
-    ({"propellant_mass": -100.0}, "booster[1] propellant_mass"),
-    ({"inert_mass": -1.0}, "booster[1] inert_mass"),
+    ({"profile": [[0.0, 1.0]]}, "booster[1].profile"),
+    ({"propellant_mass": -100.0}, "booster[1].propellant_mass"),
+    ({"inert_mass": -1.0}, "booster[1].inert_mass"),
     ({"propellant_mass": 250000.0}, "booster[1] ignition_time + burn time"),
     ({"ignition_time": 200.0}, "booster[1] ignition_time + burn time"),
-    ({"ignition_time": -5.0}, "booster[1] ignition_time"),
+    ({"ignition_time": -5.0}, "booster[1].ignition_time = -5"),
     ({"thrust": 1.0}, "unknown key booster[1].thrust"),
 ])
 def test_bad_booster_input_is_one_clear_error(change, key):

@@ -365,7 +365,8 @@ def test_9_a_newer_format_version_is_refused(case_file, sweep_file, tmp_path, ca
 
 def test_9_a_1e12_kg_payload_is_an_input_error(study):
     text = study.read_text().replace("payload_mass = 300.0", "payload_mass = 1e12")
-    with pytest.raises(ValueError, match="mission.payload_mass = 1000000000000.0 is outside"):
+    with pytest.raises(ValueError, match=r"mission.payload_mass = 1e\+12 kg is outside the "
+                                         r"allowed range \[0, 1e\+06\] kg"):
         parse_study(text)
 
 

@@ -44,7 +44,7 @@ def test_a_vehicle_short_of_orbit_exits_0_with_a_reason(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("edit, message", [
-    (("payload_mass = 200.0", "payload_mass = -1.0"), "payload mass"),
+    (("payload_mass = 200.0", "payload_mass = -1.0"), "mission.payload_mass = -1 kg"),
     (("isp_vac = 340.0", "isp_vac = 'high'"), "isp_vac"),
     (("coast = false", "coast = false\nwobble = 1"), "unknown key trajectory.wobble"),
     (("orbit_altitude = 400.0e3", "orbit_altitude = 50.0e3"), "orbit altitude"),

@@ -123,7 +123,7 @@ def test_in_3d_without_earth_rotation_the_payload_is_that_of_any_inclination(two
     (["high"], [5.2], "altitudes = ['high'] is not a number"),
     ([200e3, 50e3], [5.2], "altitudes: orbit altitude = 50000 m is outside"),
     ([200e3], [float("nan")], "inclinations = nan must be finite"),
-    ([200e3], [5.2, 200.0], "inclinations = "),
+    ([200e3], [5.2, 200.0], "inclinations (2 values): inclinations[1] = 200 deg is outside"),
 ])
 def test_bad_table_input_is_a_value_error_naming_the_parameter(two_stage, altitudes,
                                                                inclinations, message):

@@ -7,7 +7,7 @@ total impulse is that of the propellant (m_p Isp g0). Neutral (constant thrust) 
 
 import numpy as np
 
-from components.checks import require_at_least, require_finite
+from components.checks import require_at_least, require_finite, require_increasing
 
 NEUTRAL = ((0.0, 1.0), (1.0, 1.0))
 INTEGRAL_TOLERANCE = 1e-3
@@ -20,9 +20,7 @@ def thrust_profile(points=NEUTRAL, key="thrust_profile"):
         raise ValueError(f"{key} must be a list of at least two [time fraction, thrust "
                          f"fraction] pairs, got shape {table.shape}")
     time, thrust = table[:, 0], table[:, 1]
-    if time[0] != 0.0 or time[-1] != 1.0 or np.any(np.diff(time) <= 0.0):
-        raise ValueError(f"{key}: time fractions must rise strictly from 0 to 1, got "
-                         f"{np.array2string(time, precision=4)}")
+    require_increasing(f"{key} time fractions", time, 0.0, 1.0)
     require_at_least(f"{key} thrust fraction", thrust, 0.0)
     integral = float(np.sum(0.5 * (thrust[1:] + thrust[:-1]) * np.diff(time)))
     if abs(integral - 1.0) > INTEGRAL_TOLERANCE:

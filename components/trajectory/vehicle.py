@@ -8,11 +8,13 @@ from scipy.interpolate import PchipInterpolator
 
 from components.aerodynamics import MACH_GRID
 from components.checks import (require_at_least, require_choice, require_finite,
-                               require_in_range, require_positive)
+                               require_in_range, require_increasing, require_positive)
 from components.propulsion import STANDARD_GRAVITY
 from components.trajectory.dynamics import EARTH_MU, EARTH_RADIUS, SIDEREAL_DAY
 
 LOWEST_ORBIT = 120.0e3  # m: below this a circular orbit decays within days
+# Boosters of one group, at most: more than any launcher has flown (Delta II 9)
+MAX_BOOSTERS = 12
 
 
 class _Burning:
@@ -80,8 +82,10 @@ class Booster(_Burning):
         count = self.count
         if isinstance(count, bool) or not isinstance(count, (int, float, np.integer,
                                                              np.floating)) \
-                or not float(count).is_integer() or count < 1:
-            raise ValueError(f"{self.name} count = {count!r} must be a whole number >= 1")
+                or not np.isfinite(count) or not float(count).is_integer() \
+                or not 1 <= count <= MAX_BOOSTERS:
+            raise ValueError(f"{self.name} count = {count!r} must be a whole number from 1 "
+                             f"to {MAX_BOOSTERS}")
         object.__setattr__(self, "count", int(count))
         require_positive(f"{self.name} propellant_mass", self.propellant_mass, "kg")
         require_positive(f"{self.name} inert_mass", self.inert_mass, "kg")
@@ -127,9 +131,7 @@ def _checked_profile(name, profile):
                          "[time fraction, thrust fraction] pairs")
     times = require_finite(f"{name} profile time fractions", table[:, 0])
     require_at_least(f"{name} profile thrust fractions", table[:, 1], 0.0)
-    if times[0] != 0.0 or times[-1] != 1.0 or np.any(np.diff(times) <= 0.0):
-        raise ValueError(f"{name} profile time fractions = {np.array2string(times)} must "
-                         "increase from 0 to 1")
+    require_increasing(f"{name} profile time fractions", times, 0.0, 1.0)
     mean = float(np.sum(np.diff(times) * 0.5 * (table[1:, 1] + table[:-1, 1])))
     if abs(mean - 1.0) > PROFILE_TOLERANCE:
         raise ValueError(f"{name} profile integrates to {mean:.6g}: the thrust fractions "
@@ -170,8 +172,7 @@ class Vehicle:
         cd = require_at_least("cd", self.cd, 0.0)
         if mach.shape != cd.shape or mach.ndim != 1 or mach.size < 1:
             raise ValueError(f"cd has {cd.size} values and mach {mach.size}: they must match")
-        if np.any(np.diff(mach) <= 0.0):
-            raise ValueError(f"mach = {np.array2string(mach)} must increase")
+        require_increasing("mach", mach)
         core = self.stages[0].burn_time
         for booster in self.boosters:
             if booster.burnout_time > core:

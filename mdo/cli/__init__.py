@@ -6,13 +6,25 @@ for it, and argparse usage errors (option values included) are reported the same
 
 import argparse
 import os
+import re
 import sys
 
 from mdo.cli import cases, inspection, models, performance, studies, sweeps
 
 
+# What argparse should read as a (negative) number, not an option: -1, -1.5, -1e3, -inf,
+# -nan (its own pattern knows only -1 and -1.5), so that the option's check names it.
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$",
+                              re.IGNORECASE)
+
+
 class _Parser(argparse.ArgumentParser):
-    """argparse that reports usage errors in one line with status 2."""
+    """argparse that reports usage errors in one line with status 2, and takes negative
+    numbers (-1e3, -inf) as values."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _NEGATIVE_NUMBER
 
     def error(self, message):
         self.exit(2, f"{self.prog}: error: {message}\n")

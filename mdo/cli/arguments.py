@@ -3,21 +3,56 @@ by the option that gave it: integer options with a lower bound, and output files
 are never written over by accident (nor ever over the command's own input files)."""
 
 import argparse
+import json
+import math
 import os
 from pathlib import Path
 
+from mdo.api import MAX_SEED
 
-def integer_at_least(low):
-    """An argparse type: an integer of at least low."""
+
+def integer_at_least(low, high=None):
+    """An argparse type: an integer of at least low (and at most high)."""
     def parse(text):
         try:
             value = int(text)
         except ValueError:
             value = None
-        if value is None or value < low:
-            raise argparse.ArgumentTypeError(f"{text!r} must be an integer of at least {low}")
+        if value is None or value < low or (high is not None and value > high):
+            raise argparse.ArgumentTypeError(
+                f"{text!r} must be an integer of at least {low}" if high is None else
+                f"{text!r} must be an integer from {low} to {high}")
         return value
     return parse
+
+
+def seed_option():
+    """The argparse type of every --seed: an integer from 0 to MAX_SEED, the range of
+    [driver] seed and of every seed (components.checks.MAX_SEED)."""
+    return integer_at_least(0, MAX_SEED)
+
+
+def _finite(value):
+    """value with every non-finite float (NaN, +-inf) in it replaced by None."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {key: _finite(item) for key, item in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_finite(item) for item in value]
+    if hasattr(value, "tolist") and hasattr(value, "dtype"):  # numpy scalars and arrays
+        return _finite(value.tolist())
+    return value
+
+
+def json_text(data, **options):
+    """Strict JSON of data (RFC 8259: no NaN or Infinity): a non-finite number is null."""
+    return json.dumps(_finite(data), allow_nan=False, **options)
+
+
+def print_json(data):
+    """Print data as one line of strict JSON (json_text) on stdout."""
+    print(json_text(data))
 
 
 def check_output(path, inputs=(), exists_ok=False, hint="give --overwrite to replace it"):

@@ -2,11 +2,11 @@
 file. A bad file, a missing case or a case without the asked-for extras is a ValueError
 of the library naming it."""
 
-import json
 
 import numpy as np
 
 from mdo.api import case_listing, case_reader, case_summary, is_sweep, select_case, vehicle_toml
+from mdo.cli.arguments import print_json
 
 
 def _format(value):
@@ -22,9 +22,8 @@ def _cases(args):
         status = reader.driver_status
         damaged = list(reader.damaged)
     if args.json:
-        print(json.dumps({"file": args.file, "cases": rows, "driver_status": status,
-                          "damaged": [{"name": name, "reason": reason}
-                                      for name, reason in damaged]}))
+        print_json({"file": args.file, "cases": rows, "driver_status": status,
+                    "damaged": [{"name": name, "reason": reason} for name, reason in damaged]})
         return
     print(f"{'index':>5}  {'counter':>7}  {'feasible':8}  {'objectives':24}  name")
     for row in rows:
@@ -71,7 +70,7 @@ def _show(args):
             return
         summary = case_summary(reader, case)
     if args.json:
-        print(json.dumps(summary))
+        print_json(summary)
     else:
         _print_summary(summary)
 

@@ -4,14 +4,13 @@ file, a missing case or an output that cannot be written is a ValueError of the 
 or of check_output naming it."""
 
 import argparse
-import json
 import tempfile
 
 import numpy as np
 
 from mdo.api import (DIFFERENCE_RTOL, ascent_overlay, case_table, compare_cases,
                      html_report, is_sweep, write_csv, write_json)
-from mdo.cli.arguments import check_output
+from mdo.cli.arguments import check_output, print_json
 
 # (section of compare_cases, title) in the order printed
 _SECTIONS = (("design_vars", "design variables"), ("objectives", "objectives"),
@@ -65,7 +64,7 @@ def _compare(args):
         figures = [str(path) for path in plot_ascent(ascent_overlay(args.cases), args.plot,
                                                      title="ascents compared")]
     if args.json:
-        print(json.dumps({**comparison, "figures": figures}))
+        print_json({**comparison, "figures": figures})
         return
     _print_comparison(comparison)
     for path in figures:

@@ -1,14 +1,12 @@
 """`mdo engine`, `mdo atmosphere` and `mdo fly` (and its `--max-payload`): quick answers
 from the models."""
 
-import json
-
 import numpy as np
 
 from mdo.api import (CYCLE_ISP_FACTOR, PROPELLANTS, atmosphere, engine_performance,
                      flight_data, flight_summary, fly, load_vehicle, max_payload,
                      payload_data, payload_summary)
-from mdo.cli.arguments import integer_at_least
+from mdo.cli.arguments import print_json, seed_option
 
 
 def _engine(args):
@@ -22,7 +20,7 @@ def _engine(args):
               "exit_pressure_pa": float(perf.exit_pressure),
               "chamber_temperature_k": float(perf.chamber_temperature)}
     if args.json:
-        print(json.dumps(result))
+        print_json(result)
         return
     print(f"{args.propellant}  Pc {args.chamber_pressure:g} MPa  O/F {args.mixture_ratio:g}  "
           f"eps {args.expansion_ratio:g}  ({'ideal CEA' if args.ideal else args.cycle})")
@@ -41,7 +39,7 @@ def _atmosphere(args):
              "density_kgm3": float(r), "speed_of_sound_mps": float(a)}
             for z, t, p, r, a in zip(altitudes, *state)]
     if args.json:
-        print(json.dumps(rows))
+        print_json(rows)
         return
     print(f"{'h (km)':>9} {'T (K)':>9} {'p (Pa)':>12} {'rho (kg/m3)':>12} {'a (m/s)':>9}")
     for row in rows:
@@ -59,7 +57,7 @@ def _fly(args):
     paths = plot_ascent(result.history, args.plot, title=name) if (
         args.plot and result.history) else []
     if args.json:
-        print(json.dumps(payload_data(payload) if payload else flight_data(result)))
+        print_json(payload_data(payload) if payload else flight_data(result))
         return
     print(payload_summary(name, payload) if payload else flight_summary(name, result))
     for path in paths:
@@ -86,7 +84,7 @@ def register(commands):
     flight = commands.add_parser("fly", help="optimal ascent of a fixed vehicle (TOML file)")
     flight.add_argument("vehicle", help="vehicle file, see examples/*.toml")
     flight.add_argument("--json", action="store_true", help="one JSON object on stdout")
-    flight.add_argument("--seed", type=integer_at_least(0), default=0,
+    flight.add_argument("--seed", type=seed_option(), default=0,
                         help="particle swarm seed (default 0)")
     flight.add_argument("--plot", metavar="DIR", help="write PNG figures of the ascent into DIR")
     flight.add_argument("--max-payload", action="store_true",

@@ -2,12 +2,11 @@
 inclinations, like a launcher user's guide, and its payload curves."""
 
 import argparse
-import json
 
 import numpy as np
 
 from mdo.api import load_vehicle, payload_table, payload_table_data, payload_table_summary
-from mdo.cli.arguments import integer_at_least
+from mdo.cli.arguments import print_json, seed_option
 
 
 def number_list(text):
@@ -37,7 +36,7 @@ def _performance(args):
     table = payload_table(vehicle, mission, plan, args.altitudes, inclinations, seed=args.seed)
     paths = plot_payload_curves(table, args.plot, title=name) if args.plot else []
     if args.json:
-        print(json.dumps(payload_table_data(name, table)))
+        print_json(payload_table_data(name, table))
         return
     print(payload_table_summary(name, table))
     for path in paths:
@@ -56,7 +55,7 @@ def register(commands):
                              help="inclinations in deg: a,b,c or start:stop:count (default: "
                                   "the vehicle file's)")
     performance.add_argument("--json", action="store_true", help="one JSON object on stdout")
-    performance.add_argument("--seed", type=integer_at_least(0), default=0,
+    performance.add_argument("--seed", type=seed_option(), default=0,
                              help="particle swarm seed (default 0)")
     performance.add_argument("--plot", metavar="DIR",
                              help="write the payload curves (payload_curves.png) into DIR")

@@ -5,7 +5,7 @@ items the --vary options add to and whose lhs and seed --lhs and --seed override
 """
 
 from mdo.api import read_description, run_sweep, summary_table
-from mdo.cli.arguments import check_output, integer_at_least
+from mdo.cli.arguments import check_output, integer_at_least, seed_option
 
 
 def _arguments(args):
@@ -40,7 +40,7 @@ def register(commands):
                             "first:last:count; several make a full grid")
     sweep.add_argument("--lhs", type=integer_at_least(1), metavar="N",
                        help="N Latin-hypercube points of the ranges instead of the grid")
-    sweep.add_argument("--seed", type=integer_at_least(0),
+    sweep.add_argument("--seed", type=seed_option(),
                        help="sweep seed: of the hypercube and of each point's driver seed "
                             "(default 0)")
     engine = sweep.add_mutually_exclusive_group()

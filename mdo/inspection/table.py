@@ -153,4 +153,5 @@ def write_json(rows, out, path):
     headers = columns(rows)
     data = {"file": str(path), "columns": headers,
             "rows": [{header: _finite(row.get(header)) for header in headers} for row in rows]}
-    return _write(out, "JSON file", lambda stream: json.dump(data, stream, indent=1))
+    return _write(out, "JSON file", lambda stream: json.dump(data, stream, indent=1,
+                                                             allow_nan=False))

@@ -6,10 +6,17 @@ one ValueError before anything runs. A swept value replaces what the study file 
 for the key: a design quantity given as `{ lower, upper, value }` is then fixed at the
 swept value, since the sweep asks for the optimum at that value. Errors name the
 parameter of make_plan (vary, lhs, seed) and the item at fault.
+
+A sweep has at most MAX_POINTS points (a range's count, a grid's product of counts, a
+hypercube's lhs), refused with the count before any point is made: each point is an
+optimisation (about 10 s and 70 trajectory solves for the default study, so 10 000
+points are some 28 CPU-hours), and the plan parses and keeps every point's study
+(about 2.6 ms and 1.6 kB each), so a count beyond it is a typo, not a sweep.
 """
 
 import copy
 import itertools
+import math
 import re
 import tomllib
 from dataclasses import dataclass
@@ -17,10 +24,12 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.stats import qmc
 
+from mdo.file_values import seed as checked_seed
 from mdo.study import parse_study
 from mdo.toml_writer import to_toml
 
 _RANGE = re.compile(r"^\s*([^:]+):([^:]+):([^:]+)\s*$")
+MAX_POINTS = 10_000  # points of a sweep, at most (see the module's docstring)
 
 
 @dataclass
@@ -53,14 +62,19 @@ def parse_values(key, text):
         first, last, count = (_scalar(part) for part in match.groups())
         if not all(isinstance(v, (int, float)) for v in (first, last)):
             raise ValueError(f"vary {item!r}: a range first:last:count needs numbers")
-        if not isinstance(count, int) or count < 2:
+        if not isinstance(count, int) or not 2 <= count <= MAX_POINTS:
             raise ValueError(f"vary {item!r}: the count of a range must be an integer "
-                             "of at least 2")
+                             f"from 2 to {MAX_POINTS} (the most points a sweep takes)")
+        if not all(math.isfinite(v) for v in (first, last)):
+            raise ValueError(f"vary {item!r}: a range first:last:count needs finite numbers")
         values = [float(v) for v in np.linspace(first, last, count)]
         return Values(key, values, float(min(first, last)), float(max(first, last)))
     values = [_scalar(part) for part in text.split(",")]
     if not text.strip() or any(v == "" for v in values):
         raise ValueError(f"vary {item!r}: empty value")
+    if len(values) > MAX_POINTS:
+        raise ValueError(f"vary {key}: {len(values)} values are more than the "
+                         f"{MAX_POINTS} points a sweep takes")
     numbers = [v for v in values if isinstance(v, (int, float))]
     if len(numbers) == len(values):
         return Values(key, values, float(min(numbers)), float(max(numbers)))
@@ -144,7 +158,13 @@ class Plan:
 
 
 def _grid(values):
-    """(points, positions) of the full grid of the values."""
+    """(points, positions) of the full grid of the values; refused, before any point is
+    made, when it has more than MAX_POINTS points."""
+    count = math.prod(len(v.values) for v in values)
+    if count > MAX_POINTS:
+        counts = " x ".join(str(len(v.values)) for v in values)
+        raise ValueError(f"vary: the grid has {counts} = {count} points, more than the "
+                         f"{MAX_POINTS} a sweep takes")
     points = [dict(zip((v.key for v in values), combo))
               for combo in itertools.product(*(v.values for v in values))]
     return points, list(itertools.product(*(range(len(v.values)) for v in values)))
@@ -152,8 +172,10 @@ def _grid(values):
 
 def _hypercube(values, lhs, seed):
     """lhs points of the values' ranges by Latin hypercube, seeded by seed."""
-    if isinstance(lhs, bool) or not isinstance(lhs, (int, np.integer)) or lhs < 1:
-        raise ValueError(f"lhs = {lhs!r} must be a positive integer")
+    if isinstance(lhs, bool) or not isinstance(lhs, (int, np.integer)) \
+            or not 1 <= lhs <= MAX_POINTS:
+        raise ValueError(f"lhs = {lhs!r} must be an integer from 1 to {MAX_POINTS} (the "
+                         "most points a sweep takes)")
     flat = [v.key for v in values if v.low is None or v.low == v.high]
     if flat:
         raise ValueError(f"lhs = {lhs} samples ranges: vary key(s) {', '.join(flat)} "
@@ -167,8 +189,7 @@ def _hypercube(values, lhs, seed):
 def make_plan(text, vary, lhs=None, seed=0):
     """The checked Plan of the study file text swept over vary (see parse_vary); with lhs,
     lhs points of the keys' ranges by Latin hypercube (seeded by seed)."""
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ValueError(f"seed = {seed!r} must be a non-negative integer")
+    seed = checked_seed("seed", seed)
     values = parse_vary(vary)
     points, grid = _grid(values) if lhs is None else (_hypercube(values, lhs, seed), None)
     try:
