@@ -25,7 +25,8 @@ from mdo.inspection.html_report import html_report
 from mdo.inspection.table import case_dataframe, case_table, write_csv, write_json
 from mdo.launch_vehicle import LaunchVehicle, StageSpec
 from mdo.optimality import OptimalityReport, check_optimality
-from mdo.performance import (PayloadResult, PayloadTable, max_payload, payload_data,
+from mdo.performance import (MAX_TABLE_CELLS, PayloadResult, PayloadTable, max_payload,
+                             payload_data,
                              payload_summary, payload_table, payload_table_data,
                              payload_table_summary)
 from mdo.recording import HDF5Case, HDF5CaseReader, HDF5Recorder, case_reader
@@ -56,8 +57,10 @@ __all__ = [
     "HDF5Recorder", "HDF5CaseReader", "HDF5Case", "case_reader", "select_case",
     "case_listing", "case_summary", "mass_breakdown",
     # inspection: cases side by side, a file as a table, the report of a file
-    "compare_cases", "DIFFERENCE_RTOL", "MAX_SEED", "ascent_overlay", "case_table", "case_dataframe",
+    "compare_cases", "DIFFERENCE_RTOL", "ascent_overlay", "case_table", "case_dataframe",
     "write_csv", "write_json", "study_design_report", "point_design_report", "html_report",
+    # limits of the inputs: every seed, a payload table's cells
+    "MAX_SEED", "MAX_TABLE_CELLS",
     # sweeps
     "run_sweep", "SweepResult", "read_description", "summary_table", "is_sweep",
     "read_points", "read_runs",

@@ -1,6 +1,8 @@
 """The optimal ascent of a fixed vehicle (what `mdo fly` runs), and what it found as
 JSON-ready data or as readable text."""
 
+import math
+
 import numpy as np
 
 from components.constants import STANDARD_GRAVITY
@@ -12,6 +14,13 @@ _EXTRA = {"latitude": ("latitude_deg", True), "longitude": ("longitude_deg", Tru
           "inclination": ("inclination_deg", True),
           "perigee_altitude": ("perigee_altitude_m", False),
           "apogee_altitude": ("apogee_altitude_m", False)}
+
+
+def _degrees(angle):
+    """An angle (rad) in degrees, or None when there is none (NaN: not chosen, e.g. a
+    vehicle that cannot lift off, whose data say why in `reason`)."""
+    value = float(np.degrees(angle))
+    return value if math.isfinite(value) else None
 
 
 def _point(point):
@@ -49,8 +58,8 @@ def flight_data(result):
     data = {
         "reaches_orbit": result.reaches_orbit, "converged": result.converged,
         "frame": result.frame,
-        "pitch_over_deg": float(np.degrees(result.pitch_over)),
-        "launch_azimuth_deg": float(np.degrees(result.launch_azimuth)),
+        "pitch_over_deg": _degrees(result.pitch_over),
+        "launch_azimuth_deg": _degrees(result.launch_azimuth),
         "gravity_turn_end": _point(result.gravity_turn_end),
         "coast_duration_s": result.coast_duration,
         "last_burn_duration_s": result.last_burn_duration,
@@ -92,8 +101,10 @@ def flight_summary(name, result):
              if "inclination_deg" in target else "")
     lines.append(f"  target            h {target['h_m'] / 1e3:.1f} km, V {target['v_mps']:.2f} m/s,"
                  f" gamma {target['gamma_deg']:.4f} deg{plane}")
-    lines.append(f"  pitch-over        {np.degrees(result.pitch_over):.4f} deg, launch azimuth "
-                 f"{data['launch_azimuth_deg']:.4f} deg ({result.frame} model)")
+    angles = [f"{data[key]:.4f} deg" if data[key] is not None else "not chosen"
+              for key in ("pitch_over_deg", "launch_azimuth_deg")]
+    lines.append(f"  pitch-over        {angles[0]}, launch azimuth {angles[1]} "
+                 f"({result.frame} model)")
     end = data["gravity_turn_end"]
     if end:
         lines.append(f"  gravity turn end  t {end['t_s']:.1f} s, h {end['h_m'] / 1e3:.2f} km, "

@@ -24,6 +24,10 @@ from mdo.flight import flight_data, flight_summary
 PAYLOAD_TOLERANCE = 1e-3  # kg: the reported payload is within this of the root
 BRACKET_STEPS = 40  # payloads tried at most to find one that falls short of the orbit
 OVERSHOOT = 1.5  # the next trial goes this many times the secant's distance to its root
+# cells of a payload table, at most: each is a max-payload search (a few to a dozen
+# trajectory solves, about a second each), so 10 000 cells are hours of solves; a table
+# beyond it is refused, with its count, before anything is made
+MAX_TABLE_CELLS = 10_000
 
 
 @dataclass
@@ -134,9 +138,14 @@ def _bracket(solve, trial):
 
 def _grid(name, values):
     """values as a tuple of floats: a non-empty list of finite numbers."""
+    if isinstance(values, (list, tuple)) and len(values) > MAX_TABLE_CELLS:
+        raise ValueError(f"{name}: {len(values)} values are more than the "
+                         f"{MAX_TABLE_CELLS} cells a payload table takes")
     array = np.atleast_1d(require_finite(name, values))
     if array.ndim != 1 or array.size == 0:
-        raise ValueError(f"{name} = {values!r} must be a non-empty list of numbers")
+        text = repr(values)
+        raise ValueError(f"{name} = {text if len(text) < 60 else text[:57] + '...'} must be "
+                         "a non-empty list of numbers")
     return tuple(float(value) for value in array)
 
 
@@ -156,6 +165,10 @@ def payload_table(vehicle, mission, plan, altitudes, inclinations, seed=0):
             raise ValueError(f"altitudes: {error}") from None
     inclinations = _grid("inclinations", inclinations)
     require_in_range("inclinations", inclinations, 0.0, 180.0, "deg")
+    if len(altitudes) * len(inclinations) > MAX_TABLE_CELLS:
+        raise ValueError(f"altitudes x inclinations: {len(altitudes)} x {len(inclinations)} "
+                         f"= {len(altitudes) * len(inclinations)} cells are more than the "
+                         f"{MAX_TABLE_CELLS} a payload table takes")
     columns = []
     for inclination in inclinations:
         guess, column = vehicle.payload_mass, []

@@ -23,6 +23,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from scipy.optimize import minimize_scalar
 
+from components.checks import require_seed
 from components.trajectory.ascent import lift_off_thrust_to_weight
 from components.trajectory.frames import frame_of
 from components.trajectory.free_flight_3d import plane_inclination
@@ -92,7 +93,8 @@ class TrajectorySolver:
     """
 
     def __init__(self, mission, plan, seed=0, compiled=True):
-        self.mission, self.plan, self.seed, self.compiled = mission, plan, seed, compiled
+        self.mission, self.plan, self.compiled = mission, plan, compiled
+        self.seed = require_seed("seed", seed)  # the swarm tries seed, seed + 1, ...
         self.frame = frame_of(mission, plan)
         self._warm = {}  # unknown vector of the last full solve, per problem size
         self._jacobians = {}  # and the Jacobian of the conditions there

@@ -5,7 +5,8 @@ import argparse
 
 import numpy as np
 
-from mdo.api import load_vehicle, payload_table, payload_table_data, payload_table_summary
+from mdo.api import (MAX_TABLE_CELLS, load_vehicle, payload_table, payload_table_data,
+                     payload_table_summary)
 from mdo.cli.arguments import print_json, seed_option
 
 
@@ -16,6 +17,10 @@ def number_list(text):
     try:
         if len(parts) == 3:
             count = int(parts[2])
+            if count > MAX_TABLE_CELLS:  # refused before a value is made
+                raise argparse.ArgumentTypeError(
+                    f"{text!r}: a count of {count} is more than the {MAX_TABLE_CELLS} cells "
+                    "a payload table takes")
             if count < 2:
                 raise ValueError
             return [float(v) for v in np.linspace(float(parts[0]), float(parts[1]), count)]
@@ -23,8 +28,9 @@ def number_list(text):
             return [float(part) for part in text.split(",")]
     except ValueError:
         pass
+    shown = text if len(text) < 60 else text[:57] + "..."
     raise argparse.ArgumentTypeError(
-        f"{text!r} must be numbers a,b,c or a range start:stop:count (count an integer "
+        f"{shown!r} must be numbers a,b,c or a range start:stop:count (count an integer "
         "of at least 2)")
 
 
