@@ -51,7 +51,7 @@ class StageSpec:
                              ("tvc_actuation", TVC_MASS_RELATIONS),
                              ("structure", STRUCTURE_FACTORS)):
             value = getattr(self, key)
-            if value not in allowed:
+            if not isinstance(value, str) or value not in allowed:
                 raise ValueError(f"{key} = {value!r} is not known; allowed: "
                                  + ", ".join(allowed))
 

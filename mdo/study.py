@@ -18,7 +18,11 @@ from pathlib import Path
 import numpy as np
 from components import openmdao_classes as om
 
-from components.propulsion import STANDARD_GRAVITY, engine_performance
+from components.aerodynamics import NOSE_SHAPES
+from components.mass_budget import STRUCTURE_FACTORS, TVC_MASS_RELATIONS
+from components.propellants import PROPELLANTS
+from components.propulsion import CYCLE_ISP_FACTOR, STANDARD_GRAVITY, engine_performance
+from components.thermochemistry import thermo_table
 from components.solids.profile import NEUTRAL
 from components.solids.propellant import KEY as SOLID_PROPELLANT
 from components.trajectory.frames import SphericalFrame
@@ -177,8 +181,8 @@ def _vehicle(data):
     table = _table(data, "vehicle", _VEHICLE)
     return {"sizing": _choice("vehicle.sizing", table.get("sizing", DEFAULT_SIZING), SIZINGS),
             "reserve": _number("vehicle.reserve", table.get("reserve", 0.02), 0.0, 0.5),
-            "nose_shape": file_values.string("vehicle.nose_shape",
-                                             table.get("nose_shape", "ogive")),
+            "nose_shape": _choice("vehicle.nose_shape", table.get("nose_shape", "ogive"),
+                                  NOSE_SHAPES),
             "nose_fineness": _number("vehicle.nose_fineness", table.get("nose_fineness", 2.0),
                                      0.5, 10.0),
             "fairing_length": _number("vehicle.fairing_length",
@@ -258,9 +262,13 @@ def _stage(table, where, last_sized):
     _keys(table, where, _STAGE)
     num_engines = file_values.whole(f"{where}.num_engines", table.get("num_engines", 1), 1,
                                     MAX_ENGINES)
-    spec = StageSpec(table.get("propellant", "lox_rp1"), num_engines,
-                     table.get("cycle", "gas_generator"), table.get("tvc_actuation", "hydraulic"),
-                     table.get("structure", "aluminium"),
+    fixed = {key: _choice(f"{where}.{key}", table.get(key, default), tuple(allowed))
+             for key, default, allowed in (
+                 ("propellant", "lox_rp1", PROPELLANTS), ("cycle", "gas_generator",
+                                                          CYCLE_ISP_FACTOR),
+                 ("tvc_actuation", "hydraulic", TVC_MASS_RELATIONS),
+                 ("structure", "aluminium", STRUCTURE_FACTORS))}
+    spec = StageSpec(num_engines=num_engines, **fixed,
                      lower_stage=where == "stage[1]")  # the first stage carries the stack
     quantities = {}
     for key in DESIGN_QUANTITIES:
@@ -274,7 +282,28 @@ def _stage(table, where, last_sized):
         else:
             _required(table, where, (key,))
             quantities[key] = _quantity(f"{where}.{key}", table[key], *_RANGES[key])
+    _require_in_table(spec.propellant, quantities, where, table)
     return spec, quantities
+
+
+def _require_in_table(propellant, quantities, where, given_keys):
+    """The engine's chamber pressure, mixture ratio and expansion ratio (values, or the
+    bounds of design variables) within its propellant's thermochemistry table: the O/F
+    range is the propellant's own (lox_rp1 1.6-3.4, lox_lh2 3.5-7, ...)."""
+    table = thermo_table(propellant)
+    for key, axis in (("chamber_pressure", table.chamber_pressure),
+                      ("mixture_ratio", table.mixture_ratio),
+                      ("expansion_ratio", table.expansion_ratio)):
+        quantity = quantities[key]
+        given = ({".lower": quantity.lower, ".upper": quantity.upper}
+                 if quantity.is_design_variable else {"": quantity.value})
+        for part, value in given.items():
+            try:
+                _number(f"{where}.{key}{part}", value, float(axis[0]), float(axis[-1]))
+            except ValueError as error:
+                default = "" if key in given_keys else \
+                    f"; {where}.{key} is left out and this is its default: give one"
+                raise ValueError(f"{error} (the {propellant} table){default}") from None
 
 
 def _stages(data, sizing):

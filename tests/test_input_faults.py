@@ -168,7 +168,8 @@ def test_2_num_engines_is_a_whole_number_in_range(value, shown):
     ("maxiter = 150", "maxiter = 1.5", "driver.maxiter = 1.5 must be a whole number"),
     ("maxiter = 150", "maxiter = true", "driver.maxiter = True must be a whole number"),
     ("vertical_time = 8.0", "vertical_time = nan", "trajectory.vertical_time = nan must be"),
-    ('nose_shape = "ogive"', "nose_shape = 3", "vehicle.nose_shape = 3 must be a string"),
+    ('nose_shape = "ogive"', "nose_shape = 3", "vehicle.nose_shape = 3 is not known"),
+    ('cycle = "gas_generator"', "cycle = {}", "stage[1].cycle = {} is not known; allowed: "),
 ])
 def test_2_study_settings_are_checked_by_the_same_owner(old, new, start):
     assert study_error(old, new).startswith(start)

@@ -33,7 +33,8 @@ def _engine(args):
 
 
 def _atmosphere(args):
-    altitudes = np.array(args.altitude_km) * 1e3
+    with np.errstate(over="ignore"):  # beyond the floats in m: inf, which atmosphere refuses
+        altitudes = np.array(args.altitude_km, dtype=float) * 1e3
     state = atmosphere(altitudes)
     rows = [{"altitude_m": float(z), "temperature_k": float(t), "pressure_pa": float(p),
              "density_kgm3": float(r), "speed_of_sound_mps": float(a)}

@@ -1,0 +1,22 @@
+"""Property-based input tests (tests/input_properties.py): generated study files, vehicle
+files and command lines are each accepted with finite, in-range values or refused in
+one line naming the field with exit status 2; never a traceback, a hang or a numpy
+RuntimeWarning. Derandomized, so CI runs the same 1 200 inputs every time (about
+20 s); `python -m benchmarks.input_properties` runs them from a fresh seed, more of them.
+"""
+
+import pytest
+
+from tests.input_properties import OK, run
+
+EXAMPLES = {"study": 400, "vehicle": 400, "command": 400}
+
+
+@pytest.mark.parametrize("kind", sorted(EXAMPLES))
+def test_every_generated_input_is_accepted_in_range_or_refused_in_one_line(kind):
+    tally = run(kind, EXAMPLES[kind])
+    assert tally.bad == 0, tally.failures[:3]
+    assert tally.inputs >= EXAMPLES[kind]
+    # the generator reaches both sides of the property: some inputs pass, many are refused
+    assert tally.outcomes["refused"] > EXAMPLES[kind] // 4, tally.outcomes
+    assert sum(tally.outcomes[k] for k in OK if k != "refused") > 0, tally.outcomes
