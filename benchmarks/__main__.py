@@ -1,8 +1,9 @@
 """Run every benchmark and print its figures (about twenty minutes on two cores)."""
 
-from benchmarks import (atmosphere_speed, mass_model, payload_capability, study_figures,
-                        sweep_curves, sweep_speed, trajectory_derivatives, trajectory_speed,
-                        solid_launchers, solid_motors, trajectory_3d, validation)
+from benchmarks import (atmosphere_speed, input_properties, mass_model, payload_capability,
+                        study_figures, sweep_curves, sweep_speed, trajectory_derivatives,
+                        trajectory_speed, solid_launchers, solid_motors, trajectory_3d,
+                        validation)
 
 if __name__ == "__main__":
     validation.main()
@@ -17,3 +18,4 @@ if __name__ == "__main__":
     study_figures.main()
     sweep_speed.main()
     sweep_curves.main()
+    input_properties.main()

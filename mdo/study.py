@@ -403,7 +403,7 @@ def parse_study(text, name="study"):
     vehicle = _vehicle(data)
     trajectory = _trajectory(data, mission)
     specs, inputs = _stages(data, vehicle["sizing"])
-    _check_fairing_stages(vehicle["fairing_stages"], len(specs))
+    vehicle["fairing_stages"] = _check_fairing_stages(vehicle["fairing_stages"], len(specs))
     boosters, booster_inputs = _boosters(data)
     return Study(name=data.get("name", name), text=text, mission=mission, payload_mass=payload,
                  stages=specs, stage_inputs=inputs, boosters=boosters,

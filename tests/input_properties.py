@@ -163,7 +163,7 @@ def mutated_file(draw, sources):
             for key in where:
                 table = table[key]
             key = draw(st.sampled_from(["wobble", "Mach", "stages", "payload", "seed", "cd"]))
-            table[key] = draw(values)
+            table[key] = copy.deepcopy(draw(values))
             changes.append(where + (key,))
             continue
         path, value = draw(st.sampled_from(nodes))
@@ -179,7 +179,7 @@ def mutated_file(draw, sources):
                                 "reverse": value[::-1], "one": value[:1],
                                 "shuffle": draw(st.permutations(value))}[how]
         else:
-            parent[path[-1]] = draw(values)
+            parent[path[-1]] = copy.deepcopy(draw(values))
         changes.append(path)
     return name, data, changes
 
@@ -335,6 +335,9 @@ def _study_in_range(study):
     for spec in study.boosters:
         if not (type(spec.count) is int and 1 <= spec.count <= MAX_BOOSTERS):
             return f"count {spec.count!r}"
+    if not (type(study.fairing_stages) is int and 1 <= study.fairing_stages
+            < len(study.stages)):
+        return f"fairing_stages {study.fairing_stages!r}"
     driver = study.driver
     if not all(_finite(v) for k, v in driver.items() if k != "name"):
         return f"driver {driver}"
@@ -515,7 +518,7 @@ def judge_command(argv):
     """Outcome of one generated command line (OUT: a path in a fresh folder)."""
     with tempfile.TemporaryDirectory() as folder:
         argv = [Path(folder) / "out.h5" if arg == "OUT" else arg for arg in argv]
-        names = {"argument", "error", "usage"} | {
+        names = {"argument"} | {
             str(arg).lstrip("-").split("=")[0] for arg in argv if str(arg).startswith("-")}
         names |= {str(arg) for arg in argv if isinstance(arg, Path)}
         names |= {"altitude", "propellant", "vary", "lhs", "seed", "workers", "study",

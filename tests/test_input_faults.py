@@ -127,9 +127,14 @@ def test_2_gravity_turn_stages_is_a_whole_number_below_the_stage_count(value, sh
                               "number from 1 to 1"), message
 
 
-def test_2_a_whole_float_is_a_whole_number():
+def test_2_a_whole_float_is_a_whole_number_and_read_as_an_int():
     data = vehicle_data(BOOSTED, booster1__count=2.0)
     assert parse_vehicle(data)[1].boosters[0].count == 2
+    study = parse_study((ROOT / "studies" / "vega_like.toml").read_text().replace(
+        "fairing_stages = 2", "fairing_stages = 2.0"))
+    assert type(study.fairing_stages) is int and study.fairing_stages == 2
+    study = parse_study(STUDY.replace("num_engines = 9", "num_engines = 9.0"))
+    assert type(study.stages[0].num_engines) is int
 
 
 @pytest.mark.parametrize("changes, start", [
@@ -251,6 +256,14 @@ def test_5_extreme_values_give_no_runtime_warning(argv, capsys):
         assert main(argv) in (0, 2)
     captured = capsys.readouterr()
     assert "Warning" not in captured.err and "Traceback" not in captured.err
+
+
+@pytest.mark.parametrize("altitudes", ["0:-inf:3", "inf:inf:5", "nan:300e3:3"])
+def test_5_a_range_of_inf_is_refused_before_it_is_made(altitudes, capsys):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        one_line_exit_2(["performance", TWO_STAGE, "--altitudes", altitudes], capsys,
+                        "argument --altitudes", "start and stop finite")
 
 
 def test_5_extreme_vehicle_values_are_refused_before_any_arithmetic():

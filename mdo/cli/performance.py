@@ -2,6 +2,7 @@
 inclinations, like a launcher user's guide, and its payload curves."""
 
 import argparse
+import math
 
 import numpy as np
 
@@ -21,17 +22,18 @@ def number_list(text):
                 raise argparse.ArgumentTypeError(
                     f"{text!r}: a count of {count} is more than the {MAX_TABLE_CELLS} cells "
                     "a payload table takes")
-            if count < 2:
-                raise ValueError
-            return [float(v) for v in np.linspace(float(parts[0]), float(parts[1]), count)]
+            start, stop = float(parts[0]), float(parts[1])
+            if count < 2 or not (math.isfinite(start) and math.isfinite(stop)):
+                raise ValueError  # a range of inf or nan would be nan throughout
+            return [float(v) for v in np.linspace(start, stop, count)]
         if len(parts) == 1:
             return [float(part) for part in text.split(",")]
     except ValueError:
         pass
     shown = text if len(text) < 60 else text[:57] + "..."
     raise argparse.ArgumentTypeError(
-        f"{shown!r} must be numbers a,b,c or a range start:stop:count (count an integer "
-        "of at least 2)")
+        f"{shown!r} must be numbers a,b,c or a range start:stop:count (start and stop "
+        "finite, count an integer of at least 2)")
 
 
 def _performance(args):
