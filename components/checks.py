@@ -13,6 +13,12 @@ import numpy as np
 MAX_SEED = 2**31 - 1
 
 
+def shown(value, width=60):
+    """The repr of value for a message, cut to width characters (one line whatever it is)."""
+    text = repr(value).replace("\n", " ")
+    return text if len(text) <= width else text[:width - 3] + "..."
+
+
 def _describe(name, array, bad):
     """`name = value` of a scalar, or `name (N values): name[i] = value` of the first
     element of an array where `bad` is true."""
@@ -30,9 +36,7 @@ def require_finite(name, value):
     try:
         array = np.asarray(np.real(value), dtype=float)
     except (TypeError, ValueError, OverflowError):
-        text = repr(value)
-        raise ValueError(f"{name} = {text if len(text) < 60 else text[:57] + '...'} is not "
-                         "a number") from None
+        raise ValueError(f"{name} = {shown(value)} is not a number") from None
     bad = ~np.isfinite(array)
     if np.any(bad):
         raise ValueError(f"{_describe(name, array, bad)} must be finite")
@@ -91,7 +95,7 @@ def require_seed(name, value):
     """Return value as an int; raise unless it is a whole number from 0 to MAX_SEED."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) \
             or not 0 <= value <= MAX_SEED:
-        raise ValueError(f"{name} = {value!r} must be a whole number from 0 to {MAX_SEED}")
+        raise ValueError(f"{name} = {shown(value)} must be a whole number from 0 to {MAX_SEED}")
     return int(value)
 
 
@@ -99,7 +103,5 @@ def require_choice(name, value, choices):
     """Return value; raise unless it is one of choices."""
     if not isinstance(value, str) or value not in choices:
         allowed = ", ".join(repr(choice) for choice in choices)
-        text = repr(value)
-        raise ValueError(f"{name} = {text if len(text) < 60 else text[:57] + '...'} is not "
-                         f"known; allowed: {allowed}")
+        raise ValueError(f"{name} = {shown(value)} is not known; allowed: {allowed}")
     return value

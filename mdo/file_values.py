@@ -11,15 +11,9 @@ everywhere, so a bound of 1e30 or inf never stands for "no bound".
 import math
 import numbers
 
-from components.checks import MAX_SEED
+from components.checks import MAX_SEED, shown
 
-_SHORT = 60  # characters of a value's text in a message
-
-
-def text(value):
-    """The value as a message shows it: its repr, cut to _SHORT characters."""
-    shown = repr(value)
-    return shown if len(shown) <= _SHORT else shown[:_SHORT - 3] + "..."
+text = shown  # the value as a message shows it: its repr, cut to one short line
 
 
 def _real(value):

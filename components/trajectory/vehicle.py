@@ -8,7 +8,7 @@ from scipy.interpolate import PchipInterpolator
 
 from components.aerodynamics import MACH_GRID
 from components.checks import (require_at_least, require_choice, require_finite,
-                               require_in_range, require_increasing, require_positive)
+                               require_in_range, require_increasing, require_positive, shown)
 from components.propulsion import STANDARD_GRAVITY
 from components.trajectory.dynamics import EARTH_MU, EARTH_RADIUS, SIDEREAL_DAY
 
@@ -124,10 +124,10 @@ def _checked_profile(name, profile):
     try:
         table = np.array(profile, dtype=float)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} profile = {profile!r} must be a list of [time fraction, "
+        raise ValueError(f"{name} profile = {shown(profile)} must be a list of [time fraction, "
                          "thrust fraction] pairs") from None
     if table.ndim != 2 or table.shape[0] < 2 or table.shape[1] != 2:
-        raise ValueError(f"{name} profile = {profile!r} must be a list of at least two "
+        raise ValueError(f"{name} profile = {shown(profile)} must be a list of at least two "
                          "[time fraction, thrust fraction] pairs")
     times = require_finite(f"{name} profile time fractions", table[:, 0])
     require_at_least(f"{name} profile thrust fractions", table[:, 1], 0.0)

@@ -7,6 +7,8 @@ a study file, swept as given.
 import tomllib
 from pathlib import Path
 
+from mdo.file_values import text as shown
+
 _KEYS = {"study", "vary", "lhs", "seed"}
 
 
@@ -34,10 +36,10 @@ def read_description(path):
         raise ValueError(f"{path}: a [sweep] table needs study and takes vary, lhs, seed "
                          f"(unknown: {', '.join(sorted(unknown)) or 'none'})")
     if not isinstance(table["study"], str):
-        raise ValueError(f"{path}: sweep.study = {table['study']!r} must be a file name")
+        raise ValueError(f"{path}: sweep.study = {shown(table['study'])} must be a file name")
     vary = table.get("vary", [])
     if not isinstance(vary, (str, list)):
-        raise ValueError(f"{path}: sweep.vary = {vary!r} must be a 'KEY=VALUES' string or "
+        raise ValueError(f"{path}: sweep.vary = {shown(vary)} must be a 'KEY=VALUES' string or "
                          "a list of them")
     return {**table, "study": Path(path).parent / table["study"],
             "vary": [vary] if isinstance(vary, str) else vary}

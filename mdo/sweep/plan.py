@@ -25,6 +25,7 @@ import numpy as np
 from scipy.stats import qmc
 
 from mdo.file_values import seed as checked_seed
+from mdo.file_values import text as shown
 from mdo.study import parse_study
 from mdo.toml_writer import to_toml
 
@@ -90,7 +91,7 @@ def _items(vary):
         return [f"{key}={','.join(map(str, value))}" if isinstance(value, (list, tuple))
                 else f"{key}={value}" for key, value in vary.items()]
     if not isinstance(vary, (list, tuple)):
-        raise ValueError(f"vary = {vary!r} must be a list of 'KEY=VALUES' strings or a "
+        raise ValueError(f"vary = {shown(vary)} must be a list of 'KEY=VALUES' strings or a "
                          "{key: values} dict")
     return list(vary)
 
@@ -100,7 +101,7 @@ def parse_vary(vary):
     result = []
     for item in _items(vary):
         if not isinstance(item, str):
-            raise ValueError(f"vary item {item!r} must be a 'KEY=VALUES' string")
+            raise ValueError(f"vary item {shown(item)} must be a 'KEY=VALUES' string")
         key, sep, text = item.partition("=")
         if not sep or not key.strip():
             raise ValueError(f"vary {item!r}: expected KEY=VALUES, e.g. "
@@ -174,7 +175,7 @@ def _hypercube(values, lhs, seed):
     """lhs points of the values' ranges by Latin hypercube, seeded by seed."""
     if isinstance(lhs, bool) or not isinstance(lhs, (int, np.integer)) \
             or not 1 <= lhs <= MAX_POINTS:
-        raise ValueError(f"lhs = {lhs!r} must be an integer from 1 to {MAX_POINTS} (the "
+        raise ValueError(f"lhs = {shown(lhs)} must be an integer from 1 to {MAX_POINTS} (the "
                          "most points a sweep takes)")
     flat = [v.key for v in values if v.low is None or v.low == v.high]
     if flat:
