@@ -49,8 +49,10 @@ from components.trajectory.vehicle import MAX_BOOSTERS
 from mdo.cli import main
 from mdo.mission_table import MAX_PAYLOAD
 from mdo.stage import MAX_ENGINES
-from mdo.study import CONSTRAINT_RANGES, load_study
+from mdo.study import CONSTRAINT_RANGES, load_study, parse_study
 from mdo.sweep.description import read_description
+from mdo.sweep.plan import MAX_POINTS, make_plan
+from mdo.sweep.runner import _study_text
 from mdo.vehicle_file import load_vehicle
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -71,6 +73,16 @@ def _readable(folder):
 
 STUDIES = _readable("studies")
 VEHICLES = _readable("examples")
+# sweep descriptions, their study named by its absolute path (the generated file is
+# written elsewhere): the one of studies/ and a Latin-hypercube one
+DESCRIPTIONS = {
+    "payload_sweep.toml": {"sweep": {**tomllib.loads(
+        (ROOT / "studies" / "payload_sweep.toml").read_text())["sweep"],
+        "study": str(ROOT / "studies" / "small_launcher.toml")}},
+    "hypercube.toml": {"sweep": {"study": str(ROOT / "studies" / "electron_like.toml"),
+                                 "vary": ["mission.payload_mass=100:400:2",
+                                          "stage.1.diameter=1.1,1.3"],
+                                 "lhs": 4, "seed": 3}}}
 
 
 # ---- writing generated data as TOML ----------------------------------------------------
@@ -395,7 +407,8 @@ def _judge_file(text, changes, load, in_range, argv):
             wrong = in_range(value)
             if wrong:
                 return Outcome("range", f"accepted out of range: {wrong}")
-        command = _cli([arg if arg != "FILE" else path for arg in argv] + (
+        command = _cli([path if arg == "FILE" else Path(folder) / "out.h5" if arg == "OUT"
+                        else arg for arg in argv] + (
             ["--out", Path(folder) / "out.h5"] if argv[0] == "optimize" else []),
             candidates)
     if command.kind not in OK:
@@ -411,6 +424,29 @@ def judge_study(name, data, changes):
     """Outcome of a study file (mutated from studies/name): load_study, mdo optimize."""
     return _judge_file(toml_text(data), changes, load_study, _study_in_range,
                        ["optimize", "FILE", "--quiet"])
+
+
+def _sweep_plan(path):
+    """The Plan of the sweep description at path, as run_sweep makes it."""
+    given = read_description(path)
+    text, name = _study_text(given["study"])
+    parse_study(text, name)
+    return make_plan(text, given.get("vary", []), given.get("lhs"), given.get("seed", 0))
+
+
+def _plan_in_range(plan):
+    if not 1 <= len(plan.points) <= MAX_POINTS or len(plan.texts) != len(plan.points):
+        return f"{len(plan.points)} points"
+    if not all(type(seed) is int and 0 <= seed <= MAX_SEED for seed in plan.seeds):
+        return f"seeds {plan.seeds[:5]}"
+    return None
+
+
+def judge_description(name, data, changes):
+    """Outcome of a sweep description (mutated from DESCRIPTIONS[name]): its plan, made
+    as run_sweep makes it (every point's study parsed), and mdo sweep."""
+    return _judge_file(toml_text(data), changes, _sweep_plan, _plan_in_range,
+                       ["sweep", "FILE", "--out", "OUT", "--quiet"])
 
 
 def judge_vehicle(name, data, changes):
@@ -549,6 +585,7 @@ class Tally:
 PROPERTIES = {
     "study": (mutated_file(STUDIES), lambda case: judge_study(*case)),
     "vehicle": (mutated_file(VEHICLES), lambda case: judge_vehicle(*case)),
+    "description": (mutated_file(DESCRIPTIONS), lambda case: judge_description(*case)),
     "command": (command_lines(), judge_command),
 }
 

@@ -376,3 +376,39 @@ def test_8_a_vehicle_file_array_error_names_the_key_and_element(capsys, tmp_path
     path.write_text(text)
     one_line_exit_2(["fly", path], capsys, "aerodynamics.cd has 11 values",
                     "aerodynamics.mach 10")
+
+
+# found by the input properties (tests/test_input_properties.py) ------------------------
+
+@pytest.mark.parametrize("old, new, start", [
+    # outside the propellant's own O/F range: refused at parse time, naming the stage
+    ('mixture_ratio = 2.3', "mixture_ratio = 5.9",
+     "stage[1].mixture_ratio = 5.9 is outside the allowed range [1.6, 3.4] (the lox_rp1 "
+     "table)"),
+    # an unhashable choice was a TypeError from StageSpec
+    ('structure = "composite"', "structure = {}", "stage[1].structure = {} is not known"),
+])
+def test_a_stage_choice_or_mixture_ratio_is_checked_at_parse_time(old, new, start):
+    text = (ROOT / "studies" / "electron_like.toml").read_text() if "structure" in old \
+        else STUDY
+    assert study_error(old, new, text).startswith(start)
+
+
+def test_a_left_out_mixture_ratio_outside_the_table_says_it_is_the_default():
+    text = STUDY.replace('propellant = "lox_rp1"', 'propellant = "lox_lh2"', 1).replace(
+        "mixture_ratio = 2.3\n", "", 1)
+    with pytest.raises(ValueError, match=r"stage\[1\]\.mixture_ratio = 2.3 .*lox_lh2.*left "
+                                         r"out and this is its default"):
+        parse_study(text)
+
+
+@pytest.mark.parametrize("text, names", [
+    ('[sweep]\nstudy = "s.toml"\nvary = "mission.payload_mass=1,2"\n[wobble]\n',
+     ["only its [sweep] table", "wobble"]),
+    ("", ["neither a sweep description", "nor a study file"]),
+])
+def test_a_file_that_is_not_quite_a_sweep_description_is_named(tmp_path, capsys, text,
+                                                               names):
+    path = tmp_path / "sweep.toml"
+    path.write_text(text)
+    one_line_exit_2(["sweep", path, "--out", tmp_path / "out.h5"], capsys, str(path), *names)

@@ -1,15 +1,16 @@
 """Property-based input tests (tests/input_properties.py): generated study files, vehicle
-files and command lines are each accepted with finite, in-range values or refused in
-one line naming the field with exit status 2; never a traceback, a hang or a numpy
-RuntimeWarning. Derandomized, so CI runs the same 1 200 inputs every time (about
-20 s); `python -m benchmarks.input_properties` runs them from a fresh seed, more of them.
+files, sweep descriptions and command lines are each accepted with finite, in-range
+values or refused in one line naming the field with exit status 2; never a traceback, a
+hang or a numpy RuntimeWarning. Derandomized, so CI runs the same 1 250 inputs every
+time (about 30 s); `python -m benchmarks.input_properties` runs them from a fresh seed,
+more of them.
 """
 
 import pytest
 
 from tests.input_properties import OK, run
 
-EXAMPLES = {"study": 400, "vehicle": 400, "command": 400}
+EXAMPLES = {"study": 350, "vehicle": 350, "description": 200, "command": 350}
 
 
 @pytest.mark.parametrize("kind", sorted(EXAMPLES))

@@ -1,7 +1,7 @@
 """Sweep description files: a TOML file with only a [sweep] table naming the study
 (relative to the description), its `vary` items (a list of "KEY=VALUES", or one) and
 optionally `lhs` and `seed`, e.g. studies/payload_sweep.toml. A file that is not one is
-a study file, swept as given.
+a study file, swept as given; a [sweep] table beside other keys is an error naming them.
 """
 
 import tomllib
@@ -19,6 +19,13 @@ def _table(path):
         data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
         return None
+    if "sweep" not in data and "mission" not in data:
+        raise ValueError(f"{path} is neither a sweep description (a [sweep] table) nor a "
+                         "study file (it has no [mission])")
+    if "sweep" in data and set(data) != {"sweep"}:
+        unknown = ", ".join(sorted(set(data) - {"sweep"}))
+        raise ValueError(f"{path}: a sweep description holds only its [sweep] table; "
+                         f"unknown key(s) {unknown}")
     return data["sweep"] if set(data) == {"sweep"} else None
 
 
