@@ -137,6 +137,11 @@ BURST_FACTOR = 1.5
 # Larson, Space Propulsion Analysis and Design, 1995, pressure-fed systems; as remembered).
 INJECTOR_DROP_FRACTION = 0.2
 FEED_LINE_LOSS = 50.0e3  # Pa
+# Tank pressure, at most: below half the bottle pressure, or the helium bottle sizing is
+# meaningless; so a pressure-fed engine's chamber pressure is at most (8.71 MPa)
+MAX_TANK_PRESSURE = 0.5 * PRESSURANT_BOTTLE_PRESSURE
+MAX_PRESSURE_FED_CHAMBER_PRESSURE = (MAX_TANK_PRESSURE - FEED_LINE_LOSS) / (
+    1.0 + INJECTOR_DROP_FRACTION)
 COPV_MASS_PER_VOLUME = 115.3  # kg/m^3 of bottle volume (Akin 2016)
 COPV_FIXED_MASS = 3.0  # kg per bottle (Akin 2016)
 SELF_PRESSURISED = ("LH2",)  # tanks pressurised by their own vapour bled from the engine
@@ -376,9 +381,8 @@ class StageMassComp(om.ExplicitComponent):
                 (("pump_power", "W"), ("mass_flow", "kg/s"))
                 if self.options["electric_pump"] else ()):
             require_positive(f"stage {name.replace('_', ' ')}", inputs[name], unit)
-        # Below half the bottle pressure, or the helium bottle sizing is meaningless.
         require_in_range("stage tank pressure", inputs["tank_pressure"], 0.0,
-                         0.5 * PRESSURANT_BOTTLE_PRESSURE, "Pa")
+                         MAX_TANK_PRESSURE, "Pa")
 
     def compute(self, inputs, outputs):
         self._check(inputs)

@@ -19,7 +19,8 @@ import numpy as np
 from components import openmdao_classes as om
 
 from components.aerodynamics import NOSE_SHAPES
-from components.mass_budget import STRUCTURE_FACTORS, TVC_MASS_RELATIONS
+from components.mass_budget import (MAX_PRESSURE_FED_CHAMBER_PRESSURE, STRUCTURE_FACTORS,
+                                    TVC_MASS_RELATIONS)
 from components.propellants import PROPELLANTS
 from components.propulsion import CYCLE_ISP_FACTOR, STANDARD_GRAVITY, engine_performance
 from components.thermochemistry import thermo_table
@@ -283,6 +284,16 @@ def _stage(table, where, last_sized):
             _required(table, where, (key,))
             quantities[key] = _quantity(f"{where}.{key}", table[key], *_RANGES[key])
     _require_in_table(spec.propellant, quantities, where, table)
+    if spec.cycle == "pressure_fed":
+        pressure = quantities["chamber_pressure"]
+        part = ".upper" if pressure.is_design_variable else ""
+        highest = pressure.upper if pressure.is_design_variable else pressure.value
+        if highest > MAX_PRESSURE_FED_CHAMBER_PRESSURE:
+            raise ValueError(
+                f"{where}.chamber_pressure{part} = {highest:g} Pa is too high for a "
+                f"pressure-fed stage: its tanks hold it plus injector and line losses, below "
+                f"half the helium bottle's pressure, so it must be <= "
+                f"{MAX_PRESSURE_FED_CHAMBER_PRESSURE:.4g} Pa")
     return spec, quantities
 
 

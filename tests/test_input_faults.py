@@ -394,6 +394,19 @@ def test_a_stage_choice_or_mixture_ratio_is_checked_at_parse_time(old, new, star
     assert study_error(old, new, text).startswith(start)
 
 
+def test_a_pressure_fed_chamber_pressure_its_tanks_cannot_hold_is_refused_at_parse_time():
+    # it was an OpenMDAO compute error of the mass budget, at run time
+    text = STUDY[:STUDY.rindex('cycle = "gas_generator"')] + 'cycle = "pressure_fed"' + \
+        STUDY[STUDY.rindex('cycle = "gas_generator"') + len('cycle = "gas_generator"'):]
+    message = study_error("chamber_pressure = { lower = 4.0e6, upper = 9.0e6, value = 6.0e6 }",
+                          "chamber_pressure = { lower = 4.0e6, upper = 20.0e6, value = 6.0e6 }",
+                          text)
+    assert message.startswith("stage[2].chamber_pressure.upper = 2e+07 Pa is too high for a "
+                              "pressure-fed stage") and "8.708e+06 Pa" in message
+    allowed = text.replace("upper = 9.0e6, value = 6.0e6", "upper = 8.7e6, value = 6.0e6")
+    assert parse_study(allowed).stage_inputs[1]["chamber_pressure"].upper == 8.7e6
+
+
 def test_a_left_out_mixture_ratio_outside_the_table_says_it_is_the_default():
     text = STUDY.replace('propellant = "lox_rp1"', 'propellant = "lox_lh2"', 1).replace(
         "mixture_ratio = 2.3\n", "", 1)

@@ -70,9 +70,10 @@ def seeds(reduced_study, tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def sweep(reduced_study, tmp_path_factory):
-    """Four analysed points of the reduced study, two of which fail (mixture ratio)."""
+    """Four analysed points of the reduced study, two of which fail (a 20 m first stage:
+    its nose is longer than the vehicle, which no input check can tell before the run)."""
     out = tmp_path_factory.mktemp("sweep") / "sweep.h5"
-    run_sweep(reduced_study, ["mission.payload_mass=200,300", "stage.1.mixture_ratio=2.3,9.8"],
+    run_sweep(reduced_study, ["mission.payload_mass=200,300", "stage.1.diameter=1.6,20"],
               mode="analysis", out=out, progress=False)
     return str(out)
 

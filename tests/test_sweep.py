@@ -259,17 +259,19 @@ def test_interrupted_continuation_pass_resumes_to_the_same_numbers(study, serial
 def test_failing_and_infeasible_points_are_recorded(study, tmp_path, capsys):
     out = tmp_path / "mixed.h5"
     assert main(["sweep", str(study), "--analysis", "--vary", "mission.payload_mass=300,50000",
-                 "--vary", "stage.1.mixture_ratio=2.3,9.8", "--out", str(out)]) == 0
+                 "--vary", "stage.1.diameter=1.6,20", "--out", str(out)]) == 0
+    # a 20 m first stage fails in the model (its nose is longer than the vehicle), which
+    # no input check can tell before the run
     table = capsys.readouterr().out
-    rows = {(row["inputs"]["mission.payload_mass"], row["inputs"]["stage.1.mixture_ratio"]): row
+    rows = {(row["inputs"]["mission.payload_mass"], row["inputs"]["stage.1.diameter"]): row
             for row in read_points(out)}
-    assert rows[300, 2.3]["status"] == "feasible" and rows[300, 2.3]["reason"] == ""
-    assert rows[50000, 2.3]["status"] == "infeasible"
-    assert "constraint violation" in rows[50000, 2.3]["reason"]
+    assert rows[300, 1.6]["status"] == "feasible" and rows[300, 1.6]["reason"] == ""
+    assert rows[50000, 1.6]["status"] == "infeasible"
+    assert "constraint violation" in rows[50000, 1.6]["reason"]
     for payload in (300, 50000):
-        assert rows[payload, 9.8]["status"] == "failed"
-        assert "mixture ratio" in rows[payload, 9.8]["reason"]
-        assert not rows[payload, 9.8]["has_case"]
+        assert rows[payload, 20]["status"] == "failed"
+        assert "nose length" in rows[payload, 20]["reason"]
+        assert not rows[payload, 20]["has_case"]
     assert "2 failed, 1 feasible, 1 infeasible" in table
 
     assert main(["cases", str(out), "--json"]) == 0
