@@ -27,32 +27,33 @@ def _real(value):
         return math.inf if value > 0 else -math.inf
 
 
-def _range(low, high, above, unit):
-    """What a number out of range is told, in the words of components.checks: `must be
-    >= low`, `must be <= high`, or `is outside the allowed range [low, high]` ((low,
-    high] when above)."""
+def _allowed(low, high, above, unit):
+    """The allowed range as a message says it: `>= low`, `<= high`, or `in [low, high]`
+    (`(low, high]` when above), with the unit."""
     suffix = f" {unit}" if unit else ""
     if math.isinf(high):
-        return f"must be {'>' if above else '>='} {low:g}{suffix}"
+        return f"{'>' if above else '>='} {low:g}{suffix}"
     if math.isinf(low):
-        return f"must be <= {high:g}{suffix}"
-    return f"is outside the allowed range {'(' if above else '['}{low:g}, {high:g}]{suffix}"
+        return f"<= {high:g}{suffix}"
+    return f"in {'(' if above else '['}{low:g}, {high:g}]{suffix}"
 
 
 def number(where, value, low=-math.inf, high=math.inf, unit="", above=False):
     """value as a float: a finite number with low <= value <= high (low < value when
-    `above`); a ValueError naming `where` otherwise."""
+    `above`); a ValueError naming `where` otherwise, in the words of components.checks
+    (`must be >= low`, `is outside the allowed range [low, high]`)."""
     real = _real(value)
     if real is None:
         raise ValueError(f"{where} = {text(value)} must be a number")
+    bounded = not (math.isinf(low) and math.isinf(high))
+    allowed = _allowed(low, high, above, unit)
     if not math.isfinite(real):
-        allowed = "" if math.isinf(low) and math.isinf(high) else \
-            " " + _range(low, high, above, unit).replace("is outside the allowed range",
-                                                         "in").replace("must be ", "")
-        raise ValueError(f"{where} = {text(value)} must be a finite number{allowed}")
+        raise ValueError(f"{where} = {text(value)} must be a finite number"
+                         + (f" {allowed}" if bounded else ""))
     if not (low < real if above else low <= real) or real > high:
-        raise ValueError(f"{where} = {real:g}{' ' + unit if unit else ''} "
-                         f"{_range(low, high, above, unit)}")
+        told = (f"is outside the allowed range {allowed[3:]}" if allowed.startswith("in ")
+                else f"must be {allowed}")
+        raise ValueError(f"{where} = {real:g}{' ' + unit if unit else ''} {told}")
     return real
 
 
