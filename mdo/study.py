@@ -433,6 +433,9 @@ def load_study(path):
         raise ValueError(f"cannot read study file {path}: {error.strerror}") from None
     except UnicodeDecodeError:
         raise ValueError(f"study file {path} is not UTF-8 text (TOML)") from None
+    except ValueError:  # open's own: a path with a null byte
+        raise ValueError(f"cannot read study file {path!r}: its name holds a null "
+                         "byte") from None
     return parse_study(text, str(path))
 
 

@@ -182,6 +182,9 @@ def load_vehicle(path):
         raise ValueError(f"vehicle file {path} is not valid TOML: {error}") from None
     except UnicodeDecodeError:
         raise ValueError(f"vehicle file {path} is not UTF-8 text (TOML)") from None
+    except ValueError:  # open's own: a path with a null byte
+        raise ValueError(f"cannot read vehicle file {path!r}: its name holds a null "
+                         "byte") from None
     return parse_vehicle(data)
 
 

@@ -30,9 +30,9 @@ from components.trajectory.vehicle import FlightPlan, Mission, Stage, Vehicle
 from mdo.cli import main
 from mdo.cli.arguments import json_text
 from mdo.performance import MAX_TABLE_CELLS, payload_table
-from mdo.study import CONSTRAINT_RANGES, CONSTRAINTS, parse_study
+from mdo.study import CONSTRAINT_RANGES, CONSTRAINTS, load_study, parse_study
 from mdo.sweep.plan import MAX_POINTS, make_plan
-from mdo.vehicle_file import parse_vehicle
+from mdo.vehicle_file import load_vehicle, parse_vehicle
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDY = (ROOT / "studies" / "small_launcher.toml").read_text()
@@ -425,3 +425,15 @@ def test_a_file_that_is_not_quite_a_sweep_description_is_named(tmp_path, capsys,
     path = tmp_path / "sweep.toml"
     path.write_text(text)
     one_line_exit_2(["sweep", path, "--out", tmp_path / "out.h5"], capsys, str(path), *names)
+
+
+def test_a_file_name_with_a_null_byte_is_named(tmp_path, capsys):
+    # open()'s own "embedded null byte" named no file
+    description = tmp_path / "sweep.toml"
+    description.write_text('[sweep]\nstudy = "small\\u0000launcher.toml"\n'
+                           'vary = "mission.payload_mass=200,300"\n')
+    one_line_exit_2(["sweep", description, "--out", tmp_path / "out.h5"], capsys,
+                    "cannot read study file", "null byte")
+    for load, kind in ((load_study, "study"), (load_vehicle, "vehicle")):
+        with pytest.raises(ValueError, match=f"cannot read {kind} file .*null byte"):
+            load("bad\x00name.toml")

@@ -85,6 +85,9 @@ def _study_text(study):
         except UnicodeDecodeError as error:
             raise ValueError(f"study file {study} is not text (UTF-8): {error.reason} at "
                              f"byte {error.start}") from None
+        except ValueError:  # open's own: a path with a null byte
+            raise ValueError(f"cannot read study file {study!r}: its name holds a null "
+                             "byte") from None
     return study, "study"
 
 
