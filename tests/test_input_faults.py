@@ -336,7 +336,7 @@ def test_7_a_vehicle_that_cannot_lift_off_prints_strict_json(tmp_path, capsys):
     assert data["pitch_over_deg"] is None  # not chosen, and said why
 
 
-def test_7_the_cli_json_writer_refuses_nothing_and_writes_null():
+def test_7_the_cli_json_writer_writes_null_for_every_non_finite_number():
     data = {"a": float("nan"), "b": [np.float64("inf"), 1.0], "c": np.array([np.nan, 2.0]),
             "d": {"e": -np.inf}, "f": np.int64(3)}
     assert _strict(json_text(data)) == {"a": None, "b": [None, 1.0], "c": [None, 2.0],
