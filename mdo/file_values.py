@@ -16,6 +16,13 @@ from components.checks import MAX_SEED, shown
 text = shown  # the value as a message shows it: its repr, cut to one short line
 
 
+def path_text(path):
+    """A file name as a message shows it: as it is, or its repr when it holds a newline
+    or another unprintable character (so that the message stays one line)."""
+    name = str(path)
+    return name if name.isprintable() else repr(name)
+
+
 def _real(value):
     """value as a float, or None when it is not a number (a bool, a string, a table...)."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real) \

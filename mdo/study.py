@@ -31,7 +31,7 @@ from components.trajectory.vehicle import (FRAMES, MAX_BOOSTERS, FlightPlan, Mis
                                            check_frame)
 from mdo.checked_optimum import multistart, optimise, set_design
 from mdo import file_values
-from mdo.file_values import flag
+from mdo.file_values import flag, path_text
 from mdo.launch_vehicle import DEFAULT_SIZING, SIZINGS, LaunchVehicle
 from mdo.mission_table import MISSION_KEYS, mission_from_table, payload_mass
 from mdo.progress import DriverProgress
@@ -397,7 +397,7 @@ def _sections(text, name):
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
-        raise ValueError(f"study file {name} is not valid TOML: {error}") from None
+        raise ValueError(f"study file {path_text(name)} is not valid TOML: {error}") from None
     file_values.table("", data, _TOP)
     if "mission" not in data:
         raise ValueError("missing [mission]")
@@ -430,9 +430,9 @@ def load_study(path):
         with open(path, encoding="utf-8") as stream:
             text = stream.read()
     except OSError as error:
-        raise ValueError(f"cannot read study file {path}: {error.strerror}") from None
+        raise ValueError(f"cannot read study file {path_text(path)}: {error.strerror}") from None
     except UnicodeDecodeError:
-        raise ValueError(f"study file {path} is not UTF-8 text (TOML)") from None
+        raise ValueError(f"study file {path_text(path)} is not UTF-8 text (TOML)") from None
     except ValueError:  # open's own: a path with a null byte
         raise ValueError(f"cannot read study file {path!r}: its name holds a null "
                          "byte") from None

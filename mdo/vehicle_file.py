@@ -15,7 +15,7 @@ from components.constants import SEA_LEVEL_PRESSURE
 from components.trajectory.vehicle import (BOOSTER_FIELDS, FRAMES, MAX_BOOSTERS, Booster,
                                            FlightPlan, Stage, Vehicle, check_frame)
 from mdo import file_values
-from mdo.file_values import flag, number
+from mdo.file_values import flag, number, path_text
 from mdo.mission_table import MISSION_KEYS, mission_from_table, payload_mass
 from mdo.toml_writer import to_toml
 
@@ -177,11 +177,11 @@ def load_vehicle(path):
         with open(path, "rb") as stream:
             data = tomllib.load(stream)
     except OSError as error:
-        raise ValueError(f"cannot read vehicle file {path}: {error.strerror}") from None
+        raise ValueError(f"cannot read vehicle file {path_text(path)}: {error.strerror}") from None
     except tomllib.TOMLDecodeError as error:
-        raise ValueError(f"vehicle file {path} is not valid TOML: {error}") from None
+        raise ValueError(f"vehicle file {path_text(path)} is not valid TOML: {error}") from None
     except UnicodeDecodeError:
-        raise ValueError(f"vehicle file {path} is not UTF-8 text (TOML)") from None
+        raise ValueError(f"vehicle file {path_text(path)} is not UTF-8 text (TOML)") from None
     except ValueError:  # open's own: a path with a null byte
         raise ValueError(f"cannot read vehicle file {path!r}: its name holds a null "
                          "byte") from None

@@ -437,3 +437,15 @@ def test_a_file_name_with_a_null_byte_is_named(tmp_path, capsys):
     for load, kind in ((load_study, "study"), (load_vehicle, "vehicle")):
         with pytest.raises(ValueError, match=f"cannot read {kind} file .*null byte"):
             load("bad\x00name.toml")
+
+
+def test_a_file_name_with_a_newline_stays_on_one_line(tmp_path, capsys):
+    # found by benchmarks.input_properties: "cannot read study file /tmp/...&\x1b\n%"
+    description = tmp_path / "sweep.toml"
+    description.write_text('[sweep]\nstudy = "two\\nlines.toml"\n'
+                           'vary = "mission.payload_mass=200,300"\n')
+    one_line_exit_2(["sweep", description, "--out", tmp_path / "out.h5"], capsys,
+                    "cannot read study file", r"two\nlines.toml'")
+    with pytest.raises(ValueError) as error:
+        load_vehicle(tmp_path / "two\nlines.toml")
+    assert "\n" not in str(error.value) and "No such file" in str(error.value)

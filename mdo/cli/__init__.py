@@ -48,8 +48,9 @@ def main(argv=None):
         return stop.code
     try:
         args.run(args)
-    except ValueError as error:
-        print(f"mdo {args.command}: error: {error}", file=sys.stderr)
+    except ValueError as error:  # one line, whatever the message holds
+        message = " ".join(str(error).splitlines())
+        print(f"mdo {args.command}: error: {message}", file=sys.stderr)
         return 2
     except BrokenPipeError:  # the reader of our output left (mdo cases ... | head)
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())

@@ -7,6 +7,7 @@ a study file, swept as given; a [sweep] table beside other keys is an error nami
 import tomllib
 from pathlib import Path
 
+from mdo.file_values import path_text
 from mdo.file_values import text as shown
 
 _KEYS = {"study", "vary", "lhs", "seed"}
@@ -20,12 +21,12 @@ def _table(path):
     except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
         return None
     if "sweep" not in data and "mission" not in data:
-        raise ValueError(f"{path} is neither a sweep description (a [sweep] table) nor a "
-                         "study file (it has no [mission])")
+        raise ValueError(f"{path_text(path)} is neither a sweep description (a [sweep] "
+                         "table) nor a study file (it has no [mission])")
     if "sweep" in data and set(data) != {"sweep"}:
         unknown = ", ".join(sorted(set(data) - {"sweep"}))
-        raise ValueError(f"{path}: a sweep description holds only its [sweep] table; "
-                         f"unknown key(s) {unknown}")
+        raise ValueError(f"{path_text(path)}: a sweep description holds only its [sweep] "
+                         f"table; unknown key(s) {unknown}")
     return data["sweep"] if set(data) == {"sweep"} else None
 
 
@@ -37,16 +38,17 @@ def read_description(path):
     if table is None:
         return {"study": path}
     if not isinstance(table, dict):
-        raise ValueError(f"{path}: sweep must be a table ([sweep])")
+        raise ValueError(f"{path_text(path)}: sweep must be a table ([sweep])")
     unknown = set(table) - _KEYS
     if unknown or "study" not in table:
-        raise ValueError(f"{path}: a [sweep] table needs study and takes vary, lhs, seed "
-                         f"(unknown: {', '.join(sorted(unknown)) or 'none'})")
+        raise ValueError(f"{path_text(path)}: a [sweep] table needs study and takes vary, "
+                         f"lhs, seed (unknown: {', '.join(sorted(unknown)) or 'none'})")
     if not isinstance(table["study"], str):
-        raise ValueError(f"{path}: sweep.study = {shown(table['study'])} must be a file name")
+        raise ValueError(f"{path_text(path)}: sweep.study = {shown(table['study'])} must be "
+                         "a file name")
     vary = table.get("vary", [])
     if not isinstance(vary, (str, list)):
-        raise ValueError(f"{path}: sweep.vary = {shown(vary)} must be a 'KEY=VALUES' string or "
-                         "a list of them")
+        raise ValueError(f"{path_text(path)}: sweep.vary = {shown(vary)} must be a "
+                         "'KEY=VALUES' string or a list of them")
     return {**table, "study": Path(path).parent / table["study"],
             "vary": [vary] if isinstance(vary, str) else vary}

@@ -24,6 +24,7 @@ import threading
 import time
 from dataclasses import dataclass
 
+from mdo.file_values import path_text
 from mdo.recording.lock import WriteLock
 from mdo.study import parse_study
 from mdo.sweep.continuation import MAX_PASSES, OWN, choose, kept_after, neighbours, restarts
@@ -81,10 +82,11 @@ def _study_text(study):
             with open(study, encoding="utf-8") as stream:
                 return stream.read(), os.path.splitext(os.path.basename(study))[0]
         except OSError as error:
-            raise ValueError(f"cannot read study file {study}: {error.strerror}") from None
+            raise ValueError(f"cannot read study file {path_text(study)}: "
+                             f"{error.strerror}") from None
         except UnicodeDecodeError as error:
-            raise ValueError(f"study file {study} is not text (UTF-8): {error.reason} at "
-                             f"byte {error.start}") from None
+            raise ValueError(f"study file {path_text(study)} is not text (UTF-8): "
+                             f"{error.reason} at byte {error.start}") from None
         except ValueError:  # open's own: a path with a null byte
             raise ValueError(f"cannot read study file {study!r}: its name holds a null "
                              "byte") from None
