@@ -1,9 +1,9 @@
 """Run every benchmark and print its figures (about twenty-five minutes on two cores)."""
 
-from benchmarks import (atmosphere_speed, mass_model, payload_capability, payload_consistency,
-                        study_figures,
-                        sweep_curves, sweep_speed, trajectory_derivatives, trajectory_speed,
-                        solid_launchers, solid_motors, trajectory_3d, validation)
+from benchmarks import (atmosphere_speed, input_properties, mass_model, payload_capability,
+                        payload_consistency, study_figures, sweep_curves, sweep_speed,
+                        trajectory_derivatives, trajectory_speed, solid_launchers,
+                        solid_motors, trajectory_3d, validation)
 
 if __name__ == "__main__":
     validation.main()
@@ -19,3 +19,4 @@ if __name__ == "__main__":
     study_figures.main()
     sweep_speed.main()
     sweep_curves.main()
+    input_properties.main()

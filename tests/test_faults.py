@@ -231,7 +231,7 @@ def test_4_a_sweep_without_a_finished_point_lists_nothing_and_says_why(study, tm
     for argv in (["cases", out], ["show", out], ["plot", out, "--out", tmp_path / "figures"]):
         one_line_exit_2(argv, capsys, out, "no point of the sweep has finished")
     failed = tmp_path / "failed.h5"  # every point failed: no case either, and why
-    run_sweep(study, {"stage.1.mixture_ratio": [9.8]}, mode="analysis", out=failed,
+    run_sweep(study, {"stage.1.diameter": [20.0]}, mode="analysis", out=failed,
               progress=False)
     one_line_exit_2(["cases", failed], capsys, failed,
                     "none of the 1 finished points of the sweep has one (each failed")
@@ -365,7 +365,8 @@ def test_9_a_newer_format_version_is_refused(case_file, sweep_file, tmp_path, ca
 
 def test_9_a_1e12_kg_payload_is_an_input_error(study):
     text = study.read_text().replace("payload_mass = 300.0", "payload_mass = 1e12")
-    with pytest.raises(ValueError, match="mission.payload_mass = 1000000000000.0 is outside"):
+    with pytest.raises(ValueError, match=r"mission.payload_mass = 1e\+12 kg is outside the "
+                                         r"allowed range \[0, 1e\+06\] kg"):
         parse_study(text)
 
 

@@ -58,7 +58,9 @@ def test_a_sized_study_constrains_the_orbit_with_slack():
 
 @pytest.mark.parametrize("edit, message", [
     ("propellant_reserve = { lower = -0.1 }",
-     "constraints.propellant_reserve.lower = -0.1 must be >= 0"),
+     r"constraints.propellant_reserve.lower = -0.1 is outside the allowed range \[0, 1\]"),
+    ("propellant_reserve = { upper = -0.5 }",
+     r"constraints.propellant_reserve.upper = -0.5 is outside the allowed range \[0, 1\]"),
 ])
 def test_a_negative_reserve_bound_is_refused(edit, message):
     with pytest.raises(ValueError, match=message):
@@ -67,7 +69,7 @@ def test_a_negative_reserve_bound_is_refused(edit, message):
 
 def test_a_sized_stage_keeps_some_reserve():
     with pytest.raises(ValueError,
-                       match=r"vehicle.reserve = 0.0 is outside the allowed range \[0.001"):
+                       match=r"vehicle.reserve = 0 is outside the allowed range \[0.001"):
         parse_study(SIZED.replace('sizing = "sized"', 'sizing = "sized"\nreserve = 0.0'))
 
 

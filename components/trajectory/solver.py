@@ -23,6 +23,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from scipy.optimize import minimize, minimize_scalar
 
+from components.checks import require_seed
 from components.trajectory.ascent import lift_off_thrust_to_weight
 from components.trajectory.frames import frame_of
 from components.trajectory.start import FlightStart  # noqa: F401 (solver's input, re-exported)
@@ -99,7 +100,8 @@ class TrajectorySolver:
     """
 
     def __init__(self, mission, plan, seed=0, compiled=True, start=None):
-        self.mission, self.plan, self.seed, self.compiled = mission, plan, seed, compiled
+        self.mission, self.plan, self.compiled = mission, plan, compiled
+        self.seed = require_seed("seed", seed)  # the swarm tries seed, seed + 1, ...
         self.start = start  # FlightStart of the first solve, or None
         self.frame = frame_of(mission, plan)
         self._warm = {}  # unknown vector of the last full solve, per problem size
