@@ -1,8 +1,9 @@
 """Run every benchmark and print its figures (about half an hour on two cores)."""
 
-from benchmarks import (atmosphere_speed, mass_model, payload_capability, soak, study_figures,
-                        sweep_curves, sweep_speed, trajectory_derivatives, trajectory_speed,
-                        solid_launchers, solid_motors, trajectory_3d, validation)
+from benchmarks import (atmosphere_speed, input_properties, mass_model, payload_capability,
+                        payload_consistency, soak, study_figures, sweep_curves, sweep_speed,
+                        trajectory_derivatives, trajectory_speed, solid_launchers,
+                        solid_motors, trajectory_3d, validation)
 
 if __name__ == "__main__":
     validation.main()
@@ -14,7 +15,9 @@ if __name__ == "__main__":
     trajectory_3d.main()
     trajectory_derivatives.main()
     payload_capability.main()
+    payload_consistency.main()
     study_figures.main()
     sweep_speed.main()
     sweep_curves.main()
+    input_properties.main()
     soak.main([])

@@ -11,10 +11,11 @@ so that a sweep worker or a Python caller who never draws does not pay for it.
 import importlib
 
 from components.atmosphere import atmosphere
+from components.checks import MAX_SEED
 from components.propellants import PROPELLANTS
 from components.propulsion import CYCLE_ISP_FACTOR, engine_performance
 from components.trajectory.component import TrajectoryComp, trajectory_problem
-from components.trajectory.solver import TrajectoryResult, TrajectorySolver
+from components.trajectory.solver import FlightStart, TrajectoryResult, TrajectorySolver
 from components.trajectory.vehicle import FlightPlan, Mission, Stage, Vehicle, vehicle_tables
 from mdo.cases import case_listing, case_summary, mass_breakdown, select_case
 from mdo.flight import flight_data, flight_summary, fly
@@ -24,7 +25,8 @@ from mdo.inspection.html_report import html_report
 from mdo.inspection.table import case_dataframe, case_table, write_csv, write_json
 from mdo.launch_vehicle import LaunchVehicle, StageSpec
 from mdo.optimality import OptimalityReport, check_optimality
-from mdo.performance import (PayloadResult, PayloadTable, max_payload, payload_data,
+from mdo.performance import (MAX_TABLE_CELLS, PayloadResult, PayloadTable, max_payload,
+                             payload_data,
                              payload_summary, payload_table, payload_table_data,
                              payload_table_summary)
 from mdo.recording import (HDF5Case, HDF5CaseReader, HDF5Recorder, case_reader,
@@ -33,7 +35,8 @@ from mdo.report import design_report
 from mdo.study import Study, StudyResult, build_problem, load_study, parse_study, run_study
 from mdo.sweep import SweepResult, is_sweep, read_points, read_runs, run_sweep, summary_table
 from mdo.sweep.description import read_description
-from mdo.vehicle_file import load_vehicle, parse_vehicle, vehicle_toml
+from mdo.vehicle_file import (load_start, load_vehicle, parse_start, parse_vehicle,
+                              vehicle_toml)
 
 _PLOTS = {"plot_ascent": "mdo.plots", "plot_case": "mdo.plots",
           "plot_payload_curves": "mdo.plots", "plot_sweep": "mdo.sweep.plots"}
@@ -48,7 +51,8 @@ __all__ = [
     "max_payload", "payload_table", "PayloadResult", "PayloadTable", "payload_data",
     "payload_summary", "payload_table_data", "payload_table_summary",
     # vehicle files
-    "load_vehicle", "parse_vehicle", "vehicle_tables", "vehicle_toml",
+    "load_vehicle", "parse_vehicle", "load_start", "parse_start", "FlightStart",
+    "vehicle_tables", "vehicle_toml",
     # studies: the coupled model, its optimisation and the verdict
     "LaunchVehicle", "StageSpec", "Study", "StudyResult", "load_study", "parse_study",
     "build_problem", "run_study", "check_optimality", "OptimalityReport", "design_report",
@@ -58,6 +62,8 @@ __all__ = [
     # inspection: cases side by side, a file as a table, the report of a file
     "compare_cases", "DIFFERENCE_RTOL", "ascent_overlay", "case_table", "case_dataframe",
     "write_csv", "write_json", "study_design_report", "point_design_report", "html_report",
+    # limits of the inputs: every seed, a payload table's cells
+    "MAX_SEED", "MAX_TABLE_CELLS",
     # sweeps
     "run_sweep", "SweepResult", "read_description", "summary_table", "is_sweep",
     "read_points", "read_runs",

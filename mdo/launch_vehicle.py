@@ -30,7 +30,7 @@ from components.trajectory.component import TrajectoryComp
 from components.trajectory.vehicle import FRAMES, FlightPlan, Mission
 from mdo.solid_stage import (SOLID_INPUTS, BoosterGroup, SolidStageGroup,
                              SolidStageSpec)
-from mdo.stage import STAGE_INPUTS, StageGroup, StageSpec  # noqa: F401  (StageSpec: API)
+from mdo.stage import StageGroup, StageSpec  # noqa: F401  (StageSpec: API)
 
 # Summerfield criterion: a nozzle flowing full at sea level needs p_exit >= 0.4 p_ambient
 # (Sutton & Biblarz, Rocket Propulsion Elements, 9th ed., sec. 3.3).
@@ -69,8 +69,7 @@ class LaunchVehicle(om.Group):
         self._add_trajectory()
         if self.options["sizing"] == "sized":
             self._add_sizing_loop()
-        else:
-            self._add_reserve()
+        self._add_reserve()
 
     def _add_stages(self):
         """Each stage's engines and mass budget (or motor), its inputs promoted as
@@ -84,7 +83,7 @@ class LaunchVehicle(om.Group):
             stage = f"stage{i + 1}"
             top = i == len(specs) - 1
             solid = isinstance(spec, SolidStageSpec)
-            inputs = SOLID_INPUTS if solid else STAGE_INPUTS
+            inputs = SOLID_INPUTS if solid else spec.inputs()
             group = (SolidStageGroup(spec=spec, lower_stage=i == 0) if solid
                      else StageGroup(spec=spec, fairing=top))
             self.add_subsystem(stage, group,
@@ -224,7 +223,9 @@ class LaunchVehicle(om.Group):
         self.linear_solver = om.DirectSolver()
 
     def _add_reserve(self):
-        """The last stage's propellant margin at insertion as a fraction of its load."""
+        """The last stage's propellant margin at insertion as a fraction of its load: >= 0
+        when the vehicle reaches the orbit (-1 when no trajectory does; a sized stage
+        holds reserve / (1 + reserve) once its loop has converged)."""
         last = f"stage{len(self.options['stages'])}"
         self.add_subsystem("reserve", om.ExecComp(
             "reserve_fraction = margin / loaded", margin={"units": "kg"},

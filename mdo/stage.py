@@ -15,10 +15,15 @@ from components.mass_budget import (FEED_LINE_LOSS, INJECTOR_DROP_FRACTION, STRU
 from components.propellants import PROPELLANTS
 from components.propulsion import CYCLE_ISP_FACTOR, PropulsionComp
 
-# Inputs of each stage as StageGroup promotes them: units and default value.
-STAGE_INPUTS = {"propellant_mass": ("kg", 1.0e4), "diameter": ("m", 1.5),
-                "chamber_pressure": ("Pa", 7.0e6), "mixture_ratio": (None, 2.3),
-                "expansion_ratio": (None, 20.0), "engine_thrust_vac": ("N", 1.0e5)}
+# Engines of one stage, at most: more than any stage has flown (N1 block A 30, Super
+# Heavy 33); the number a study file or StageSpec takes.
+MAX_ENGINES = 50
+
+# Inputs of each stage as StageGroup promotes them, but for its mixture ratio (whose
+# default is its propellant's): units and default value. StageSpec.inputs() has them all.
+_INPUTS = {"propellant_mass": ("kg", 1.0e4), "diameter": ("m", 1.5),
+           "chamber_pressure": ("Pa", 7.0e6), "expansion_ratio": (None, 20.0),
+           "engine_thrust_vac": ("N", 1.0e5)}
 
 
 @dataclass(frozen=True)
@@ -33,19 +38,25 @@ class StageSpec:
     structure: str = "aluminium"
     lower_stage: bool = False  # the first stage, under the whole stack
 
+    def inputs(self):
+        """{input: (units, default)} of the stage, the mixture ratio its propellant's."""
+        return {**_INPUTS, "mixture_ratio": (None, PROPELLANTS[self.propellant].mixture_ratio)}
+
     def describe(self):
         """One line for people."""
         return (f"{self.propellant}, {self.num_engines} engine(s), {self.cycle}, "
                 f"{self.tvc_actuation} TVC, {self.structure}")
 
     def __post_init__(self):
-        if not isinstance(self.num_engines, int) or self.num_engines < 1:
-            raise ValueError(f"num_engines = {self.num_engines!r} must be an integer >= 1")
+        if isinstance(self.num_engines, bool) or not isinstance(self.num_engines, int) \
+                or not 1 <= self.num_engines <= MAX_ENGINES:
+            raise ValueError(f"num_engines = {self.num_engines!r} must be a whole number from "
+                             f"1 to {MAX_ENGINES}")
         for key, allowed in (("propellant", PROPELLANTS), ("cycle", CYCLE_ISP_FACTOR),
                              ("tvc_actuation", TVC_MASS_RELATIONS),
                              ("structure", STRUCTURE_FACTORS)):
             value = getattr(self, key)
-            if value not in allowed:
+            if not isinstance(value, str) or value not in allowed:
                 raise ValueError(f"{key} = {value!r} is not known; allowed: "
                                  + ", ".join(allowed))
 
@@ -104,5 +115,5 @@ class StageGroup(om.Group):
             exit_diameter={"units": "m"}, diameter={"units": "m"}),
             promotes_inputs=["diameter"], promotes_outputs=["nozzle_fit"])
         self.connect("engine.exit_diameter", "nozzle_fit.exit_diameter")
-        for name, (units, value) in STAGE_INPUTS.items():
+        for name, (units, value) in spec.inputs().items():
             self.set_input_defaults(name, value, units=units)

@@ -18,18 +18,25 @@ from pathlib import Path
 import numpy as np
 from components import openmdao_classes as om
 
-from components.propulsion import STANDARD_GRAVITY, engine_performance
+from components.aerodynamics import NOSE_SHAPES
+from components.mass_budget import (MAX_PRESSURE_FED_CHAMBER_PRESSURE, STRUCTURE_FACTORS,
+                                    TVC_MASS_RELATIONS)
+from components.propellants import PROPELLANTS
+from components.propulsion import CYCLE_ISP_FACTOR, STANDARD_GRAVITY, engine_performance
+from components.thermochemistry import thermo_table
 from components.solids.profile import NEUTRAL
 from components.solids.propellant import KEY as SOLID_PROPELLANT
 from components.trajectory.frames import SphericalFrame
-from components.trajectory.vehicle import FRAMES, FlightPlan, Mission, check_frame
+from components.trajectory.vehicle import (FRAMES, MAX_BOOSTERS, FlightPlan, Mission,
+                                           check_frame)
 from mdo.checked_optimum import multistart, optimise, set_design
-from mdo.file_values import flag
+from mdo import file_values
+from mdo.file_values import flag, path_text
 from mdo.launch_vehicle import DEFAULT_SIZING, SIZINGS, LaunchVehicle
-from mdo.mission_table import MISSION_KEYS, mission_from_table
+from mdo.mission_table import MISSION_KEYS, mission_from_table, payload_mass
 from mdo.progress import DriverProgress
 from mdo.solid_stage import SOLID_INPUTS, BoosterSpec, SolidStageSpec
-from mdo.stage import STAGE_INPUTS, StageSpec
+from mdo.stage import MAX_ENGINES, StageSpec
 from mdo.recording import HDF5Recorder
 
 DESIGN_QUANTITIES = ("propellant_mass", "chamber_pressure", "expansion_ratio",
@@ -44,6 +51,28 @@ CONSTRAINTS = {
     "nozzle_fit": ("stage{i}.nozzle_fit", 1.0),
     "separation_margin": ("separation_margin", 1.0),
     "fineness_ratio": ("aero.fineness_ratio", 1.0),
+}
+# Every study's vehicle reaches the orbit, whatever its file lists: a last-stage margin
+# >= 0 at insertion (a listed propellant_reserve, whose lower bound is >= 0, replaces it).
+REACHES_ORBIT = {"propellant_reserve": {"lower": 0.0}}
+# constraint key -> (low, high, low excluded, unit): where its bounds may lie, in the
+# file's units. Each is a physical range, so a bound can neither stand for "no bound"
+# (OpenMDAO takes 1e30 as infinite) nor ask what no vehicle can do.
+CONSTRAINT_RANGES = {
+    # lift-off thrust / weight: above 0; 10 is beyond any launcher (solid missiles ~3-5)
+    "lift_off_thrust_to_weight": (0.0, 10.0, True, ""),
+    # Pa: above 0; real ascents peak at 30-80 kPa, 1 MPa is beyond any launcher
+    "max_dynamic_pressure": (0.0, 1.0e6, True, "Pa"),
+    # g: above 0; payloads take 4-10 g, 50 g is beyond any launcher
+    "max_axial_acceleration": (0.0, 50.0, True, "g"),
+    # (margin / load) at insertion: a fraction of the load, >= 0 (REACHES_ORBIT)
+    "propellant_reserve": (0.0, 1.0, False, ""),
+    # nozzle exits' equivalent diameter / stage diameter
+    "nozzle_fit": (0.0, 10.0, True, ""),
+    # nozzle exit pressure / the separation pressure at sea level
+    "separation_margin": (0.0, 100.0, True, ""),
+    # length / diameter
+    "fineness_ratio": (0.0, 100.0, True, ""),
 }
 _TOP = {"name", "mission", "vehicle", "trajectory", "stage", "booster", "constraints",
         "driver", "recording"}
@@ -107,21 +136,10 @@ class Study:
 
 
 def _table(data, key, allowed):
-    table = data.get(key, {})
-    if not isinstance(table, dict):
-        raise ValueError(f"{key} must be a table")
-    for name in table:
-        if name not in allowed:
-            raise ValueError(f"unknown key {key}.{name}; allowed: " + ", ".join(sorted(allowed)))
-    return table
+    return file_values.table(key, data.get(key, {}), allowed)
 
 
-def _number(where, value, low=-np.inf, high=np.inf):
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f"{where} = {value!r} must be a number")
-    if not low <= value <= high or not np.isfinite(value):
-        raise ValueError(f"{where} = {value!r} is outside the allowed range [{low:g}, {high:g}]")
-    return float(value)
+_number = file_values.number
 
 
 def _quantity(where, value, low, high):
@@ -148,35 +166,28 @@ _RANGES = {"propellant_mass": (1.0, 1e8), "chamber_pressure": (0.5e6, 30e6),
            "burn_time": (1.0, 1000.0)}
 
 
-MAX_PAYLOAD = 1.0e6  # kg: ten times any payload ever launched (Saturn V: 140 t to LEO)
-
-
-def _choice(where, value, allowed):
-    if value not in allowed:
-        raise ValueError(f"{where} = {value!r} is not known; allowed: " + ", ".join(allowed))
-    return value
+_choice = file_values.choice
 
 
 def _required(table, where, keys):
-    for key in keys:
-        if key not in table:
-            raise ValueError(f"missing key {where}.{key}")
+    file_values.table(where, table, table, keys)
 
 
 def _mission(data):
     """(Mission, payload mass) of the [mission] table."""
     table = _table(data, "mission", _MISSION)
     _required(table, "mission", ("payload_mass", "orbit_altitude"))
-    return (mission_from_table(table),
-            _number("mission.payload_mass", table["payload_mass"], 0.0, MAX_PAYLOAD))
+    return mission_from_table(table), payload_mass(table)
 
 
 def _vehicle(data):
     """The [vehicle] table: sizing, reserve, nose and fairing, checked."""
     table = _table(data, "vehicle", _VEHICLE)
     return {"sizing": _choice("vehicle.sizing", table.get("sizing", DEFAULT_SIZING), SIZINGS),
-            "reserve": _number("vehicle.reserve", table.get("reserve", 0.02), 0.0, 0.5),
-            "nose_shape": table.get("nose_shape", "ogive"),
+            # a sized stage keeps some reserve, so its margin >= 0 (REACHES_ORBIT) has slack
+            "reserve": _number("vehicle.reserve", table.get("reserve", 0.02), 0.001, 0.5),
+            "nose_shape": _choice("vehicle.nose_shape", table.get("nose_shape", "ogive"),
+                                  NOSE_SHAPES),
             "nose_fineness": _number("vehicle.nose_fineness", table.get("nose_fineness", 2.0),
                                      0.5, 10.0),
             "fairing_length": _number("vehicle.fairing_length",
@@ -186,11 +197,8 @@ def _vehicle(data):
 
 def _check_fairing_stages(value, num_stages):
     """The stages that carry the fairing: a whole number from 1 to the stage below the top."""
-    if (isinstance(value, bool) or not isinstance(value, int)
-            or not 1 <= value < num_stages):
-        raise ValueError(f"vehicle.fairing_stages = {value!r} must be a whole number from 1 to "
-                         f"{num_stages - 1}: the fairing is dropped with a stage below the "
-                         "top one")
+    return file_values.whole("vehicle.fairing_stages", value, 1, num_stages - 1,
+                             "the fairing is dropped with a stage below the top one")
 
 
 def _trajectory(data, mission):
@@ -216,9 +224,7 @@ def _trajectory(data, mission):
 
 
 def _keys(table, where, allowed):
-    for key in table:
-        if key not in allowed:
-            raise ValueError(f"unknown key {where}.{key}; allowed: " + ", ".join(sorted(allowed)))
+    file_values.table(where, table, allowed)
 
 
 def _solid(table, where, spec_class, **fixed):
@@ -227,8 +233,8 @@ def _solid(table, where, spec_class, **fixed):
     profile = table.get("profile")
     spec = spec_class(table.get("case", "composite"),
                       table.get("tvc_actuation", "electromechanical"),
-                      tuple(map(tuple, profile)) if isinstance(profile, list) else
-                      (NEUTRAL if profile is None else profile), where, **fixed)
+                      NEUTRAL if profile is None else
+                      file_values.profile(f"{where}.profile", profile), where, **fixed)
     quantities = {}
     for key in SOLID_QUANTITIES:
         _required(table, where, (key,))
@@ -238,9 +244,7 @@ def _solid(table, where, spec_class, **fixed):
 
 def _boosters(data):
     """(BoosterSpec tuple, per-group quantities) of the [[booster]] tables."""
-    tables = data.get("booster", [])
-    if not isinstance(tables, list):
-        raise ValueError("booster must be an array of tables ([[booster]])")
+    tables = file_values.tables("booster", data.get("booster", []))
     parsed = []
     for j, table in enumerate(tables):
         where = f"booster[{j + 1}]"
@@ -248,8 +252,8 @@ def _boosters(data):
         _required(table, where, ("count",))
         ignition = _number(f"{where}.ignition_time", table.get("ignition_time", 0.0), 0.0,
                            600.0)
-        parsed.append(_solid(table, where, BoosterSpec, count=table["count"],
-                             ignition_time=ignition))
+        count = file_values.whole(f"{where}.count", table["count"], 1, MAX_BOOSTERS)
+        parsed.append(_solid(table, where, BoosterSpec, count=count, ignition_time=ignition))
     return tuple(spec for spec, _ in parsed), [quantities for _, quantities in parsed]
 
 
@@ -260,12 +264,16 @@ def _stage(table, where, last_sized):
     if table.get("propellant") == SOLID_PROPELLANT:
         _keys(table, where, _SOLID_STAGE)
         return _solid(table, where, SolidStageSpec)
-    for key in table:
-        if key not in _STAGE:
-            raise ValueError(f"unknown key {where}.{key}; allowed: " + ", ".join(sorted(_STAGE)))
-    spec = StageSpec(table.get("propellant", "lox_rp1"), table.get("num_engines", 1),
-                     table.get("cycle", "gas_generator"), table.get("tvc_actuation", "hydraulic"),
-                     table.get("structure", "aluminium"),
+    _keys(table, where, _STAGE)
+    num_engines = file_values.whole(f"{where}.num_engines", table.get("num_engines", 1), 1,
+                                    MAX_ENGINES)
+    fixed = {key: _choice(f"{where}.{key}", table.get(key, default), tuple(allowed))
+             for key, default, allowed in (
+                 ("propellant", "lox_rp1", PROPELLANTS), ("cycle", "gas_generator",
+                                                          CYCLE_ISP_FACTOR),
+                 ("tvc_actuation", "hydraulic", TVC_MASS_RELATIONS),
+                 ("structure", "aluminium", STRUCTURE_FACTORS))}
+    spec = StageSpec(num_engines=num_engines, **fixed,
                      lower_stage=where == "stage[1]")  # the first stage carries the stack
     quantities = {}
     for key in DESIGN_QUANTITIES:
@@ -274,18 +282,48 @@ def _stage(table, where, last_sized):
                 raise ValueError(f"{where}.propellant_mass is sized by the trajectory "
                                  "(vehicle.sizing = 'sized'): give a first guess, not bounds")
             quantities[key] = _quantity(f"{where}.{key}", table.get(key, 0.0), 0.0, 1e8)
-        elif key not in table and key == "mixture_ratio":
-            quantities[key] = Quantity(STAGE_INPUTS[key][1])
+        elif key not in table and key == "mixture_ratio":  # that of the propellant's engines
+            quantities[key] = Quantity(spec.inputs()[key][1])
         else:
             _required(table, where, (key,))
             quantities[key] = _quantity(f"{where}.{key}", table[key], *_RANGES[key])
+    _require_in_table(spec.propellant, quantities, where)
+    if spec.cycle == "pressure_fed":
+        pressure = quantities["chamber_pressure"]
+        part = ".upper" if pressure.is_design_variable else ""
+        highest = pressure.upper if pressure.is_design_variable else pressure.value
+        if highest > MAX_PRESSURE_FED_CHAMBER_PRESSURE:
+            raise ValueError(
+                f"{where}.chamber_pressure{part} = {highest:g} Pa is too high for a "
+                f"pressure-fed stage: its tanks hold it plus injector and line losses, below "
+                f"half the helium bottle's pressure, so it must be <= "
+                f"{MAX_PRESSURE_FED_CHAMBER_PRESSURE:.4g} Pa")
     return spec, quantities
+
+
+def _require_in_table(propellant, quantities, where):
+    """The engine's chamber pressure, mixture ratio and expansion ratio (values, or the
+    bounds of design variables) within its propellant's thermochemistry table: the O/F
+    range is the propellant's own (lox_rp1 1.6-3.4, lox_lh2 3.5-7, ...; a left-out mixture
+    ratio, the propellant's default, always lies inside)."""
+    table = thermo_table(propellant)
+    for key, axis in (("chamber_pressure", table.chamber_pressure),
+                      ("mixture_ratio", table.mixture_ratio),
+                      ("expansion_ratio", table.expansion_ratio)):
+        quantity = quantities[key]
+        given = ({".lower": quantity.lower, ".upper": quantity.upper}
+                 if quantity.is_design_variable else {"": quantity.value})
+        for part, value in given.items():
+            try:
+                _number(f"{where}.{key}{part}", value, float(axis[0]), float(axis[-1]))
+            except ValueError as error:
+                raise ValueError(f"{error} (the {propellant} table)") from None
 
 
 def _stages(data, sizing):
     """(StageSpec tuple, per-stage quantities) of the [[stage]] tables."""
-    tables = data["stage"]
-    if not isinstance(tables, list) or len(tables) < 2:
+    tables = file_values.tables("stage", data["stage"])
+    if len(tables) < 2:
         raise ValueError("a study needs two or more [[stage]] tables")
     parsed = [_stage(table, f"stage[{i + 1}]", i == len(tables) - 1 and sizing == "sized")
               for i, table in enumerate(tables)]
@@ -317,32 +355,45 @@ def _constraints(data, sizing):
     constraints = {}
     for key, bounds in _table(data, "constraints", set(CONSTRAINTS)).items():
         if not isinstance(bounds, dict) or not bounds or set(bounds) - {"lower", "upper"}:
-            raise ValueError(f"constraints.{key} must be a table with lower and/or upper")
-        constraints[key] = {k: _number(f"constraints.{key}.{k}", v) for k, v in bounds.items()}
+            raise ValueError(f"constraints.{key} = {file_values.text(bounds)} must be a table "
+                             "with lower and/or upper")
+        low, high, above, unit = CONSTRAINT_RANGES[key]
+        constraints[key] = {k: _number(f"constraints.{key}.{k}", v, low, high, unit, above)
+                            for k, v in bounds.items()}
+        if constraints[key].get("lower", -np.inf) >= constraints[key].get("upper", np.inf):
+            raise ValueError(f"constraints.{key}: lower = {constraints[key]['lower']:g} must "
+                             f"be below upper = {constraints[key]['upper']:g}")
     if "propellant_reserve" in constraints and sizing == "sized":
         raise ValueError("constraints.propellant_reserve applies to vehicle.sizing = 'given'; "
                          "a sized last stage carries vehicle.reserve")
+    if "propellant_reserve" in constraints:  # an upper bound alone: the orbit still counts
+        constraints["propellant_reserve"].setdefault("lower", 0.0)
     return constraints
 
 
-_DRIVER_RANGES = {"maxiter": (1, 10000), "tol": (1e-14, 1.0), "seed": (0, 2**31),
-                  "pop_size": (4, 10000), "max_gen": (1, 10000), "starts": (1, 1000)}
+# whole-number driver settings and their ranges (the seed's is components.checks.MAX_SEED)
+_DRIVER_COUNTS = {"maxiter": (1, 10000), "pop_size": (4, 10000), "max_gen": (1, 10000),
+                  "starts": (1, 1000)}
 
 
 def _driver_settings(data):
     """The [driver] table, checked."""
     driver = dict(_table(data, "driver", _DRIVER))
     _choice("driver.name", driver.get("name", "SLSQP"), DRIVERS)
-    for key, (low, high) in _DRIVER_RANGES.items():
+    for key, (low, high) in _DRIVER_COUNTS.items():
         if key in driver:
-            driver[key] = _number(f"driver.{key}", driver[key], low, high)
+            driver[key] = file_values.whole(f"driver.{key}", driver[key], low, high)
+    if "tol" in driver:
+        driver["tol"] = _number("driver.tol", driver["tol"], 1e-14, 1.0)
+    if "seed" in driver:
+        driver["seed"] = file_values.seed("driver.seed", driver["seed"])
     return driver
 
 
 def _recording(data):
     recording = _table(data, "recording", _RECORDING).get("file")
-    if recording is not None and not isinstance(recording, str):
-        raise ValueError(f"recording.file = {recording!r} must be a path")
+    if recording is not None:
+        file_values.string("recording.file", recording, "a path")
     return recording
 
 
@@ -351,16 +402,13 @@ def _sections(text, name):
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
-        raise ValueError(f"study file {name} is not valid TOML: {error}") from None
-    for key in data:
-        if key not in _TOP:
-            raise ValueError(f"unknown key {key}; allowed: " + ", ".join(sorted(_TOP)))
+        raise ValueError(f"study file {path_text(name)} is not valid TOML: {error}") from None
+    file_values.table("", data, _TOP)
     if "mission" not in data:
         raise ValueError("missing [mission]")
     if "stage" not in data:
         raise ValueError("missing [[stage]]")
-    if not isinstance(data.get("name", name), str):
-        raise ValueError(f"name = {data['name']!r} must be a string")
+    file_values.string("name", data.get("name", name))
     return data
 
 
@@ -371,7 +419,7 @@ def parse_study(text, name="study"):
     vehicle = _vehicle(data)
     trajectory = _trajectory(data, mission)
     specs, inputs = _stages(data, vehicle["sizing"])
-    _check_fairing_stages(vehicle["fairing_stages"], len(specs))
+    vehicle["fairing_stages"] = _check_fairing_stages(vehicle["fairing_stages"], len(specs))
     boosters, booster_inputs = _boosters(data)
     return Study(name=data.get("name", name), text=text, mission=mission, payload_mass=payload,
                  stages=specs, stage_inputs=inputs, boosters=boosters,
@@ -387,9 +435,12 @@ def load_study(path):
         with open(path, encoding="utf-8") as stream:
             text = stream.read()
     except OSError as error:
-        raise ValueError(f"cannot read study file {path}: {error.strerror}") from None
+        raise ValueError(f"cannot read study file {path_text(path)}: {error.strerror}") from None
     except UnicodeDecodeError:
-        raise ValueError(f"study file {path} is not UTF-8 text (TOML)") from None
+        raise ValueError(f"study file {path_text(path)} is not UTF-8 text (TOML)") from None
+    except ValueError:  # open's own: a path with a null byte
+        raise ValueError(f"cannot read study file {path!r}: its name holds a null "
+                         "byte") from None
     return parse_study(text, str(path))
 
 
@@ -455,7 +506,7 @@ def build_problem(study, recorder=None):
         spec.count * q["propellant_mass"].value
         for spec, q in zip(study.boosters, study.booster_inputs))) + study.payload_mass
     problem.model.add_objective("lift_off_mass", ref=10.0 * estimate)
-    for key, bounds in study.constraints.items():
+    for key, bounds in {**REACHES_ORBIT, **study.constraints}.items():
         output, factor = CONSTRAINTS[key]
         scaled = {k: v * factor for k, v in bounds.items()}
         ref = max(abs(v) for v in scaled.values()) or 1.0

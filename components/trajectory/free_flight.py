@@ -12,6 +12,7 @@ import numpy as np
 
 from components.trajectory import swarm
 from components.trajectory.compiled import integrate_free_flight
+from components.constants import EARTH_RADIUS
 from components.trajectory.dynamics import (FREE_FLIGHT_SIZE, GAMMA, LH, Q, H, V,
                                             free_flight_hamiltonian, free_flight_rates, rk4)
 from components.trajectory.shooting import MASS_FLOOR, ShootingProblem
@@ -50,6 +51,11 @@ class FreeFlight(ShootingProblem):
     def hamiltonian(self, y, thrust_acc):
         return free_flight_hamiltonian(y, thrust_acc)
 
+    @staticmethod
+    def radius_speed_gamma(states):
+        """(radius, speed, flight-path angle) of states (rows, n), as the model flies them."""
+        return EARTH_RADIUS + states[H], states[V], states[GAMMA]
+
     def terminal(self, final):
         """(h - h*, V - V*, gamma - gamma*) at the end, scaled."""
         return (final[[H, V, GAMMA]] - self.target[:, None]) / RESIDUAL_SCALE[:, None]
@@ -86,6 +92,15 @@ class FreeFlight(ShootingProblem):
         longest = min(1.6 * available, 0.9 * self.arcs[-1].mass / self.last.mass_flow)
         return np.array([-1.0, -1.0, -1.0, 0.05 * available]), np.array([1.0, 1.0, 1.0,
                                                                           longest])
+
+    def costate_sizes(self, costates):
+        """Typical sizes of (lh, lV, lg): their common magnitude in the units of
+        costate_scale times that scale. lh and lg differ by the square of the speed
+        (seven orders of magnitude at orbital speed), so one size for the three, as for a
+        block of the 3D problem, made the step of lh larger than lh itself and Newton
+        fail from a solution 10 kg of payload away (examples/boosted.toml near 12.5 t)."""
+        scale = self.costate_scale()
+        return max(np.linalg.norm(costates / scale), 1e-12) * scale
 
     def costate_scale(self):
         """Typical sizes of (lh, lV, lg): (1/V0, 1, V0) balance the three terms of H.

@@ -21,12 +21,15 @@ import time
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from scipy.optimize import minimize_scalar
+from scipy.optimize import minimize, minimize_scalar
 
+from components.checks import require_seed
 from components.trajectory.ascent import lift_off_thrust_to_weight
 from components.trajectory.frames import frame_of
+from components.trajectory.start import FlightStart  # noqa: F401 (solver's input, re-exported)
 from components.trajectory.free_flight_3d import plane_inclination
-from components.trajectory.vehicle import blend, blendable
+from components.trajectory.sanity import FEASIBILITY_RTOL, GROUND, unphysical
+from components.trajectory.vehicle import blend, blendable, nearest_turn
 
 # Searched when the flight plan leaves the pitch-over free: a grid even in its logarithm
 # (the best is near 0.1 deg for a heavy booster of lift-off thrust-to-weight 1.2, a few
@@ -47,6 +50,11 @@ AZIMUTH_TOLERANCE = np.radians(1e-3)
 # A solve of a vehicle near the last one (same free angles) first searches its free angles
 # within these of the last ones: a factor of the pitch-over, an angle of the azimuth.
 NEAR_PITCH_FACTOR, NEAR_AZIMUTH = 1.1, np.radians(0.2)
+# Both free: Nelder-Mead on (pitch-over, azimuth) from the angles searched one by one;
+# its first simplex steps (rad), and its tolerances on the angles (rad) and the last burn (s)
+JOINT_STEP = np.radians((0.02, 0.05))
+JOINT_TOLERANCE, JOINT_BURN_TOLERANCE, JOINT_EVALUATIONS = np.radians(1e-3), 1e-6, 120
+JOINT_PITCH_OVER = (0.5 * PITCH_OVER_RANGE[0], np.radians(45.0))  # rad, where it may go
 SWARM_ATTEMPTS = 4  # seeds tried, from the solver's own, before a cold solve gives up
 # continuation from the last solved vehicle: first step, smallest step (fractions of the
 # way), and the most steps tried
@@ -91,8 +99,10 @@ class TrajectorySolver:
     frame may not.
     """
 
-    def __init__(self, mission, plan, seed=0, compiled=True):
-        self.mission, self.plan, self.seed, self.compiled = mission, plan, seed, compiled
+    def __init__(self, mission, plan, seed=0, compiled=True, start=None):
+        self.mission, self.plan, self.compiled = mission, plan, compiled
+        self.seed = require_seed("seed", seed)  # the swarm tries seed, seed + 1, ...
+        self.start = start  # FlightStart of the first solve, or None
         self.frame = frame_of(mission, plan)
         self._warm = {}  # unknown vector of the last full solve, per problem size
         self._jacobians = {}  # and the Jacobian of the conditions there
@@ -130,6 +140,8 @@ class TrajectorySolver:
         if free:
             plan = self._near_last_angles(vehicle, plan, free) or self._searched_angles(
                 vehicle, plan, free)
+            if len(free) == 2:
+                plan = self._joint_angles(vehicle, plan)
             self._last_angles = {key: getattr(plan, key) for key in free}
         return self._fly(vehicle, plan, history=True)
 
@@ -145,6 +157,29 @@ class TrajectorySolver:
         if "launch_azimuth" in free:
             plan = replace(plan, launch_azimuth=self._best_azimuth(vehicle, plan))
         return plan
+
+    def _joint_angles(self, vehicle, plan):
+        """The plan with the pitch-over and launch azimuth that minimise the last burn
+        together (Nelder-Mead from the plan's, which one search per angle found): the
+        two are coupled, and searched one after the other a cold solve and the warm
+        solves of a max-payload search ended 0.1 deg of azimuth apart on Falcon 9,
+        0.11 kg of margin."""
+        x0 = np.array([plan.pitch_over, plan.launch_azimuth])
+        simplex = x0 + np.array([[0.0, 0.0], [JOINT_STEP[0], 0.0], [0.0, JOINT_STEP[1]]])
+
+        def cost(x):
+            if not JOINT_PITCH_OVER[0] <= x[0] <= JOINT_PITCH_OVER[1]:
+                return 1e9  # the simplex left the pitch-overs a plan takes
+            return self._last_burn(vehicle, plan, pitch_over=float(x[0]),
+                                   launch_azimuth=float(x[1]))
+
+        start = cost(x0)
+        found = minimize(cost, x0, method="Nelder-Mead",
+                         options={"initial_simplex": simplex, "xatol": JOINT_TOLERANCE,
+                                  "fatol": JOINT_BURN_TOLERANCE, "maxfev": JOINT_EVALUATIONS})
+        if not found.fun < start:
+            return plan
+        return replace(plan, pitch_over=float(found.x[0]), launch_azimuth=float(found.x[1]))
 
     def _near_last_angles(self, vehicle, plan, free):
         """The plan with its free angles chosen by Brent searches in narrow brackets
@@ -180,11 +215,20 @@ class TrajectorySolver:
                                     frame=frame.name)
         turn_end = frame.turn_end(ascent)
         problem, z, converged = self._free_flight(vehicle, plan, frame.start(ascent))
+        lowest = problem.lowest_altitude(z) if converged else np.inf
+        converged = converged and lowest >= GROUND
         result = self._result(vehicle, plan, problem, z, converged, turn_end)
+        if lowest < GROUND:
+            result.reason = (f"no admissible trajectory: the only extremal found passes "
+                             f"{-lowest / 1e3:.1f} km below the ground in free flight")
         if history:
             result.history = frame.history(ascent, problem, z if converged else None)
             result.max_dynamic_pressure = float(result.history["q"].max())
             result.max_axial_acceleration = float(result.history["axial_acceleration"].max())
+            failed = converged and unphysical(result.history, result.insertion_error)
+            if failed:  # reported as no trajectory: the optimiser gets the stand-in outputs
+                result.reaches_orbit = result.converged = False
+                result.reason = f"no physical trajectory: {failed}"
         return result
 
     def _free_flight(self, vehicle, plan, start):
@@ -199,12 +243,15 @@ class TrajectorySolver:
         direct = self.frame.problem(vehicle, start, stage, False, self.compiled)
         coasting = self.frame.problem(vehicle, start, stage, True, self.compiled)
         problem = coasting if plan.coast else direct
-        z = self._warm_solve(problem, vehicle, plan)
+        z = self._started(direct, coasting, vehicle, plan)
         if z is not None:
+            return z
+        z = self._warm_solve(problem, vehicle, plan)
+        if z is not None and _admissible(problem, z):
             return problem, z, True
         if plan.coast:  # from the warm solution without coast, when the last had none
             z = self._warm_solve(direct, vehicle, plan)
-            if z is not None:
+            if z is not None and _admissible(direct, z):
                 if coasting.coast_pays(z):
                     with_coast, coast_converged = coasting.coast_from(z)
                     if coast_converged:
@@ -213,7 +260,7 @@ class TrajectorySolver:
                 return direct, z, True
         if self._anchor is not None:
             z = self._continue(vehicle, plan, problem)
-            if z is not None:
+            if z is not None and _admissible(problem, z):
                 self.continuations += 1
                 self._remember(problem, z, vehicle, plan)
                 return problem, z, True
@@ -228,6 +275,24 @@ class TrajectorySolver:
                 coasting.integrations += direct.integrations
                 return coasting, with_coast, True
         return direct, z, converged
+
+    def _started(self, direct, coasting, vehicle, plan):
+        """(problem, z, True) solved from the FlightStart when this is the solver's first
+        solve and Newton converges from it to an admissible extremal, else None (the usual
+        path decides)."""
+        start = self.start
+        if start is None or self._warm or self._anchor is not None:
+            return None
+        coast = start.coast_duration is not None
+        problem = coasting if coast else direct
+        z0 = start.unknowns()
+        if (coast and not plan.coast) or z0.size != problem.size:
+            return None
+        z, _, converged = problem.refine(z0)
+        if not converged or not _admissible(problem, z):
+            return None
+        self._remember(problem, z, vehicle, plan)
+        return problem, z, True
 
     def _warm_solve(self, problem, vehicle, plan):
         """z of `problem` from the last solution of its size (chord iterations with the
@@ -340,7 +405,8 @@ class TrajectorySolver:
     def _best_azimuth(self, vehicle, plan):
         """Launch azimuth (rad) that minimises the last burn, between the plane-matching
         one of the plan and the first guess, widened by AZIMUTH_MARGIN."""
-        ends = sorted((plan.launch_azimuth, self.frame.first_azimuth()))
+        first = self.frame.first_azimuth()
+        ends = sorted((nearest_turn(plan.launch_azimuth, first), first))
         found = minimize_scalar(lambda azimuth: self._last_burn(vehicle, plan,
                                                                 launch_azimuth=azimuth),
                                 bounds=(ends[0] - AZIMUTH_MARGIN, ends[1] + AZIMUTH_MARGIN),
@@ -360,7 +426,7 @@ class TrajectorySolver:
         reason = ""
         if not converged:
             reason = "no trajectory reaches the orbit (the shooting solve did not converge)"
-        elif margin < 0.0:
+        elif margin < -FEASIBILITY_RTOL * last.propellant_mass:
             reason = (f"not enough propellant: the last burn needs {used:.1f} kg, "
                       f"{last.propellant_mass:.1f} kg are loaded")
         return TrajectoryResult(
@@ -379,10 +445,19 @@ class TrajectorySolver:
                                  else 0.5 * np.pi))
 
 
+def _admissible(problem, z):
+    """Whether the free flight of the unknowns z stays above the ground on every arc: an
+    extremal through the Earth is not a solution, however well it meets the conditions."""
+    return problem.lowest_altitude(z) >= GROUND
+
+
 def _blend_plan(a, b, s):
     """The flight plan a fraction s of the way from plan a to plan b."""
     def mix(x, y):
         return None if x is None or y is None else (1.0 - s) * x + s * y
     return replace(b, vertical_time=mix(a.vertical_time, b.vertical_time),
                    pitch_over=mix(a.pitch_over, b.pitch_over),
-                   launch_azimuth=mix(a.launch_azimuth, b.launch_azimuth))
+                   launch_azimuth=mix(None if a.launch_azimuth is None or b.launch_azimuth
+                                      is None else nearest_turn(a.launch_azimuth,
+                                                                b.launch_azimuth),
+                                      b.launch_azimuth))

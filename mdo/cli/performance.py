@@ -2,12 +2,13 @@
 inclinations, like a launcher user's guide, and its payload curves."""
 
 import argparse
-import json
+import math
 
 import numpy as np
 
-from mdo.api import load_vehicle, payload_table, payload_table_data, payload_table_summary
-from mdo.cli.arguments import integer_at_least
+from mdo.api import (MAX_TABLE_CELLS, load_vehicle, payload_table, payload_table_data,
+                     payload_table_summary)
+from mdo.cli.arguments import print_json, seed_option
 
 
 def number_list(text):
@@ -17,16 +18,22 @@ def number_list(text):
     try:
         if len(parts) == 3:
             count = int(parts[2])
-            if count < 2:
-                raise ValueError
-            return [float(v) for v in np.linspace(float(parts[0]), float(parts[1]), count)]
+            if count > MAX_TABLE_CELLS:  # refused before a value is made
+                raise argparse.ArgumentTypeError(
+                    f"{text!r}: a count of {count} is more than the {MAX_TABLE_CELLS} cells "
+                    "a payload table takes")
+            start, stop = float(parts[0]), float(parts[1])
+            if count < 2 or not (math.isfinite(start) and math.isfinite(stop)):
+                raise ValueError  # a range of inf or nan would be nan throughout
+            return [float(v) for v in np.linspace(start, stop, count)]
         if len(parts) == 1:
             return [float(part) for part in text.split(",")]
     except ValueError:
         pass
+    shown = text if len(text) < 60 else text[:57] + "..."
     raise argparse.ArgumentTypeError(
-        f"{text!r} must be numbers a,b,c or a range start:stop:count (count an integer "
-        "of at least 2)")
+        f"{shown!r} must be numbers a,b,c or a range start:stop:count (start and stop "
+        "finite, count an integer of at least 2)")
 
 
 def _performance(args):
@@ -37,7 +44,7 @@ def _performance(args):
     table = payload_table(vehicle, mission, plan, args.altitudes, inclinations, seed=args.seed)
     paths = plot_payload_curves(table, args.plot, title=name) if args.plot else []
     if args.json:
-        print(json.dumps(payload_table_data(name, table)))
+        print_json(payload_table_data(name, table))
         return
     print(payload_table_summary(name, table))
     for path in paths:
@@ -56,7 +63,7 @@ def register(commands):
                              help="inclinations in deg: a,b,c or start:stop:count (default: "
                                   "the vehicle file's)")
     performance.add_argument("--json", action="store_true", help="one JSON object on stdout")
-    performance.add_argument("--seed", type=integer_at_least(0), default=0,
+    performance.add_argument("--seed", type=seed_option(), default=0,
                              help="particle swarm seed (default 0)")
     performance.add_argument("--plot", metavar="DIR",
                              help="write the payload curves (payload_curves.png) into DIR")
