@@ -208,7 +208,7 @@ def _each(executor, function, calls):
         if fruitless > MAX_RENEWALS:
             raise ValueError(f"the sweep's worker processes died {fruitless} times in a row "
                              "without finishing a run (killed, or out of memory?); the "
-                             "sweep file keeps what finished: resume=True (--resume) "
+                             "sweep file keeps what finished: resume=True "
                              "goes on from there")
         executor.renew()
 
