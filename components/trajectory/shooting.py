@@ -97,6 +97,7 @@ class ShootingProblem:
         self.last = vehicle.stages[-1]
         self.size = self.costates + (2 if coast else 1)  # costates, [coast], burn
         self.integrations = 0  # trajectories propagated so far
+        self._lowest = None  # (z, lowest altitude) of the last lowest_altitude
 
     def durations(self, z):
         """Coast and last-burn durations (s) of unknown vectors z (size, n)."""
@@ -142,10 +143,13 @@ class ShootingProblem:
         """Lowest altitude (m) of the free flight of the unknowns z (size,) on every arc.
         Between the nodes of a coast, a pass through the perigee (the flight-path angle
         turning from down to up) counts with the perigee of its Kepler orbit, so a coast
-        sampled coarsely cannot cross the Earth unseen."""
+        sampled coarsely cannot cross the Earth unseen. The last answer is kept: the
+        solver asks it of a warm start, then of the result it reports."""
+        z = np.asarray(z, dtype=float)
+        if self._lowest is not None and np.array_equal(self._lowest[0], z):
+            return self._lowest[1]
         lowest = np.inf
-        for arc, _, ys in self.propagate(np.asarray(z, dtype=float)[:, None],
-                                         history=True).history:
+        for arc, _, ys in self.propagate(z[:, None], history=True).history:
             radius, speed, gamma = self.radius_speed_gamma(ys[:, :, 0].T)
             lowest = min(lowest, float(np.min(radius)) - EARTH_RADIUS)
             if arc.thrust == 0.0:
@@ -153,6 +157,7 @@ class ShootingProblem:
                 if passes.size:
                     lowest = min(lowest, float(np.min(perigee_radius(
                         radius[passes], speed[passes], gamma[passes]))) - EARTH_RADIUS)
+        self._lowest = (z.copy(), lowest)
         return lowest
 
     def transversality(self, run):
